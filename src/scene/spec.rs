@@ -1,0 +1,279 @@
+//! The scene's sections as Rust types. Field docs are the reference; `spec/scene-format.md` is
+//! written from them. Every section refuses unknown keys.
+
+use crate::error::{check, FieldError};
+use crate::porous::{self, Ergun, PorousLayer};
+use serde::{Deserialize, Serialize};
+
+/// A whole scene. Only the sections present are built: a scene without `[fluid]` has no fluid.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Free text about the scene.
+    #[serde(default)]
+    pub scene: Meta,
+    /// Time span and time-step control.
+    pub run: RunSpec,
+    /// The Ergun law and thickness of the fabric.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub porous: Option<PorousSpec>,
+    /// A rigid porous sheet moving through still fluid (the 0-D model of Eq 19–20).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sheet: Option<SheetSpec>,
+}
+
+/// `[scene]`: what the scene is, for people.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Meta {
+    /// Short name, used in plot titles.
+    #[serde(default)]
+    pub name: String,
+    /// One paragraph on what the scene shows.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// `[run]`: time span and time step.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Simulated time [s], > 0.
+    pub end_time: f64,
+    /// Fixed time step [s]. Absent: automatic, `safety` × the smallest stable limit of every part.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Fraction of the stable limit used by the automatic time step, in (0, 1]. Default 0.9.
+    #[serde(default = "default_safety")]
+    pub safety: f64,
+    /// Allow a fixed `dt` above the stable limit (stability studies only). Default false: such a
+    /// `dt` is refused before the run starts.
+    #[serde(default)]
+    pub allow_unstable_dt: bool,
+    /// Write one history row every this many steps (the last step is always written). Default 1.
+    #[serde(default = "default_one")]
+    pub history_every: u64,
+    /// Refuse runs that would take more steps than this. Default 10 000 000.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_safety() -> f64 {
+    0.9
+}
+fn default_one() -> u64 {
+    1
+}
+fn default_max_steps() -> u64 {
+    10_000_000
+}
+
+/// `[porous]`: the fabric's porous law. Give exactly one of three forms:
+/// `a` and `b` (Eq 19 coefficients); `porosity`, `characteristic_length`, `viscosity`,
+/// `fluid_density` (Eq 23–24); or `fit_points` (two points: Eq 22; more: least squares).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PorousSpec {
+    /// Fabric thickness `e` [m] over which Eq 19 is integrated, > 0.
+    pub thickness: f64,
+    /// Viscous coefficient `a` [kg m⁻³ s⁻¹], ≥ 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a: Option<f64>,
+    /// Inertial coefficient `b` [kg m⁻⁴], ≥ 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub b: Option<f64>,
+    /// Porosity ε, in (0, 1) (Eq 23–24).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub porosity: Option<f64>,
+    /// Characteristic length D = 6(1−ε)V/S [m], > 0 (Eq 23–24).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub characteristic_length: Option<f64>,
+    /// Dynamic viscosity μ of the fluid [Pa s], ≥ 0 (Eq 23).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity: Option<f64>,
+    /// Density ρ of the fluid [kg m⁻³], ≥ 0 (Eq 24).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid_density: Option<f64>,
+    /// Points `[velocity m/s, pressure drop Pa]` of a permeability curve: two give Eq 22 exactly,
+    /// more give the least-squares law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit_points: Option<Vec<[f64; 2]>>,
+}
+
+/// `[sheet]`: a rigid porous sheet of area A moving normal to itself through fluid at rest whose
+/// mass is taken infinite, so that `m dv/dt = −A e (a v + b v|v|)` (Eq 19–20 for one node).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SheetSpec {
+    /// Sheet area A [m²], > 0. Default 1.
+    #[serde(default = "default_area")]
+    pub area: f64,
+    /// Fabric density [kg m⁻³], > 0; the sheet's mass is density × thickness × area.
+    pub density: f64,
+    /// Initial normal velocity relative to the fluid [m s⁻¹], finite and non-zero.
+    pub initial_velocity: f64,
+    /// How the drag is advanced: `"explicit"` (as the paper) or `"implicit"` (backward Euler,
+    /// stable at any Δt). Default `"explicit"`.
+    #[serde(default)]
+    pub drag_update: DragUpdate,
+}
+
+fn default_area() -> f64 {
+    1.0
+}
+
+/// Time integration of a drag force.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DragUpdate {
+    /// Force from the velocity at the start of the step; stable for Δt < 2m/k.
+    #[default]
+    Explicit,
+    /// Force from the velocity at the end of the step (backward Euler); stable at any Δt.
+    Implicit,
+}
+
+impl Scene {
+    /// Range-checks every value; appends one error per bad field.
+    pub fn validate(&self, errs: &mut Vec<FieldError>) {
+        self.run.validate(errs);
+        if let Some(p) = &self.porous {
+            p.validate(errs);
+        }
+        if let Some(s) = &self.sheet {
+            s.validate(errs);
+            if self.porous.is_none() {
+                errs.push(FieldError::new("porous", "(missing)", "a [porous] section: the sheet needs its porous law"));
+            }
+        }
+        if self.sheet.is_none() {
+            errs.push(FieldError::new("(top level)", "no part to run", "at least one of the sections [sheet]"));
+        }
+    }
+}
+
+impl RunSpec {
+    fn validate(&self, errs: &mut Vec<FieldError>) {
+        check::positive(errs, "run.end_time", self.end_time);
+        if let Some(dt) = self.dt {
+            check::positive(errs, "run.dt", dt);
+        }
+        if !(self.safety > 0.0 && self.safety <= 1.0) {
+            errs.push(FieldError::new("run.safety", self.safety, "a number in (0, 1]"));
+        }
+        if self.history_every == 0 {
+            errs.push(FieldError::new("run.history_every", 0, "an integer >= 1"));
+        }
+        if self.max_steps == 0 {
+            errs.push(FieldError::new("run.max_steps", 0, "an integer >= 1"));
+        }
+    }
+}
+
+impl PorousSpec {
+    fn validate(&self, errs: &mut Vec<FieldError>) {
+        let before = errs.len();
+        check::positive(errs, "porous.thickness", self.thickness);
+        let coeffs = self.a.is_some() || self.b.is_some();
+        let porosity = self.porosity.is_some()
+            || self.characteristic_length.is_some()
+            || self.viscosity.is_some()
+            || self.fluid_density.is_some();
+        let fit = self.fit_points.is_some();
+        let forms = [coeffs, porosity, fit].iter().filter(|&&f| f).count();
+        if forms != 1 {
+            errs.push(FieldError::new(
+                "porous",
+                format!("{forms} forms of the law given"),
+                "exactly one of: a and b; porosity, characteristic_length, viscosity and fluid_density; fit_points",
+            ));
+        }
+        if coeffs {
+            need(errs, "porous.a", self.a, check::non_negative);
+            need(errs, "porous.b", self.b, check::non_negative);
+        }
+        if porosity {
+            match self.porosity {
+                Some(e) => check::open_interval(errs, "porous.porosity", e, 0.0, 1.0),
+                None => missing(errs, "porous.porosity"),
+            }
+            need(errs, "porous.characteristic_length", self.characteristic_length, check::positive);
+            need(errs, "porous.viscosity", self.viscosity, check::non_negative);
+            need(errs, "porous.fluid_density", self.fluid_density, check::non_negative);
+        }
+        if let Some(points) = &self.fit_points {
+            if points.len() < 2 {
+                errs.push(FieldError::new(
+                    "porous.fit_points",
+                    format!("{} point(s)", points.len()),
+                    "at least 2 points",
+                ));
+            }
+            for (k, p) in points.iter().enumerate() {
+                if !(p[0].is_finite() && p[0] > 0.0 && p[1].is_finite() && p[1] >= 0.0) {
+                    errs.push(FieldError::new(
+                        format!("porous.fit_points[{k}]"),
+                        format!("[{}, {}]", p[0], p[1]),
+                        "[velocity > 0 m/s, pressure drop >= 0 Pa]",
+                    ));
+                }
+            }
+        }
+        // Only a law whose fields are each in range can be built; building it catches the rest
+        // (a = b = 0, points that imply a negative coefficient).
+        if errs.len() == before {
+            if let Err(crate::error::Error::Domain(mut e)) = self.layer() {
+                e.path = format!("porous.{}", e.path).replace("porous.a, b", "porous");
+                errs.push(e);
+            }
+        }
+    }
+
+    /// The porous layer this section describes. Call after [`Scene::validate`] passed.
+    pub fn layer(&self) -> crate::error::Result<PorousLayer> {
+        let e = self.thickness;
+        let law = if let (Some(a), Some(b)) = (self.a, self.b) {
+            Ergun::new(a, b)?
+        } else if let Some(points) = &self.fit_points {
+            let pts: Vec<(f64, f64)> = points.iter().map(|p| (p[0], p[1])).collect();
+            if pts.len() == 2 {
+                porous::two_point(pts[0], pts[1], e)?
+            } else {
+                porous::least_squares(&pts, e)?.law
+            }
+        } else {
+            Ergun::from_porosity(
+                self.porosity.unwrap_or(f64::NAN),
+                self.characteristic_length.unwrap_or(f64::NAN),
+                self.viscosity.unwrap_or(f64::NAN),
+                self.fluid_density.unwrap_or(f64::NAN),
+            )?
+        };
+        PorousLayer::new(law, e)
+    }
+}
+
+impl SheetSpec {
+    fn validate(&self, errs: &mut Vec<FieldError>) {
+        check::positive(errs, "sheet.area", self.area);
+        check::positive(errs, "sheet.density", self.density);
+        if !(self.initial_velocity.is_finite() && self.initial_velocity != 0.0) {
+            errs.push(FieldError::new(
+                "sheet.initial_velocity",
+                self.initial_velocity,
+                "a finite non-zero number [m/s]",
+            ));
+        }
+    }
+}
+
+fn need(errs: &mut Vec<FieldError>, path: &str, v: Option<f64>, f: fn(&mut Vec<FieldError>, &str, f64)) {
+    match v {
+        Some(v) => f(errs, path, v),
+        None => missing(errs, path),
+    }
+}
+
+fn missing(errs: &mut Vec<FieldError>, path: &str) {
+    errs.push(FieldError::new(path, "(missing)", "a value: this form of the law needs it"));
+}

@@ -1,0 +1,132 @@
+//! A rigid porous sheet moving through still fluid: the porous force of Eq 19–20 on a single
+//! structure node, with nothing else in the way.
+//!
+//! The fluid's mass is taken infinite (it stays at rest), so the sheet of mass `m = ρ_s e A` obeys
+//! $$m\,\frac{dv}{dt} = -A\,e\,(a\,v + b\,v|v|),$$
+//! whose closed form (for `u = |v|`, α = A e a / m, β = A e b / m) is
+//! $$u(t) = \frac{u_0 e^{-\alpha t}}{1 + \beta u_0 g(t)},\quad g(t) = \frac{1 - e^{-\alpha t}}{\alpha}
+//!   \ (\to t \text{ as } \alpha \to 0),\qquad x(t) = \frac{\ln(1 + \beta u_0 g(t))}{\beta}.$$
+//! This is the stiff drag that limits the explicit step of the coupling: forward in time it is stable
+//! only for Δt < 2m/k with k = A e (a + 2b|v|). The same limit, with the reduced mass of a fabric
+//! node and its fluid master point, is the coupling limit of the full method.
+
+use crate::error::{Error, Result};
+use crate::porous::PorousLayer;
+use crate::scene::{DragUpdate, SheetSpec};
+
+#[derive(Debug, Clone)]
+pub struct Sheet {
+    pub layer: PorousLayer,
+    /// Area A [m²].
+    pub area: f64,
+    /// Mass m [kg].
+    pub mass: f64,
+    pub update: DragUpdate,
+    /// Initial velocity v₀ [m/s].
+    pub v0: f64,
+    /// Velocity [m/s] (at the end of the last step) and position [m].
+    pub velocity: f64,
+    pub position: f64,
+}
+
+impl Sheet {
+    pub fn new(spec: &SheetSpec, layer: PorousLayer) -> Self {
+        let mass = spec.density * layer.thickness * spec.area;
+        Self {
+            layer,
+            area: spec.area,
+            mass,
+            update: spec.drag_update,
+            v0: spec.initial_velocity,
+            velocity: spec.initial_velocity,
+            position: 0.0,
+        }
+    }
+
+    /// The porous force on the sheet at velocity `v` [N]: `−A Δp(v)` (Eq 19 integrated, Eq 20).
+    pub fn force(&self, v: f64) -> f64 {
+        -self.area * self.layer.pressure_drop(v)
+    }
+
+    /// The explicit stability limit 2m/k at velocity `v` [s].
+    pub fn explicit_limit(&self, v: f64) -> f64 {
+        2.0 * self.mass / self.layer.drag_stiffness(v, self.area)
+    }
+
+    /// The largest stable step now: 2m/k for the explicit update, unbounded for the implicit one.
+    pub fn stable_dt(&self) -> f64 {
+        match self.update {
+            DragUpdate::Explicit => self.explicit_limit(self.velocity),
+            DragUpdate::Implicit => f64::INFINITY,
+        }
+    }
+
+    /// The time step the automatic control takes: `safety` × 2m/k for either update (for the
+    /// implicit one this is an accuracy choice, not a stability bound).
+    pub fn auto_dt(&self, safety: f64) -> f64 {
+        safety * self.explicit_limit(self.velocity)
+    }
+
+    /// One step of length `dt`: velocity, then position from the new velocity (central difference).
+    /// Fails when the explicit update makes |v| grow, which the exact solution never does.
+    pub fn step(&mut self, dt: f64, time: f64, step: usize) -> Result<()> {
+        let v = self.velocity;
+        let next = match self.update {
+            DragUpdate::Explicit => v + dt * self.force(v) / self.mass,
+            DragUpdate::Implicit => {
+                // Backward Euler on u = |v|: β dt u² + (1 + α dt) u − u_n = 0, stable root.
+                let (alpha, beta) = self.rates();
+                let (u, c) = (v.abs(), 1.0 + alpha * dt);
+                (2.0 * u / (c + (c * c + 4.0 * beta * dt * u).sqrt())).copysign(v)
+            }
+        };
+        if !next.is_finite() || next.abs() > v.abs() {
+            return Err(Error::Unstable {
+                time,
+                step,
+                diagnosis: format!(
+                    "explicit Ergun drag on the sheet: |v| grew from {:.6e} to {:.6e} m/s; dt = {dt:.6e} s \
+                     exceeds the explicit limit 2m/k = {:.6e} s at |v| = {:.6e} m/s (k = A e (a + 2b|v|)); \
+                     lower run.dt or use sheet.drag_update = \"implicit\"",
+                    v.abs(),
+                    next.abs(),
+                    self.explicit_limit(v),
+                    v.abs()
+                ),
+            });
+        }
+        self.velocity = next;
+        self.position += dt * next;
+        Ok(())
+    }
+
+    /// α = A e a / m and β = A e b / m [s⁻¹ and m⁻¹].
+    fn rates(&self) -> (f64, f64) {
+        let c = self.area * self.layer.thickness / self.mass;
+        (c * self.layer.law.a, c * self.layer.law.b)
+    }
+
+    fn g(&self, t: f64) -> f64 {
+        let (alpha, _) = self.rates();
+        if alpha > 0.0 {
+            -(-alpha * t).exp_m1() / alpha
+        } else {
+            t
+        }
+    }
+
+    /// The closed-form velocity at time `t` [m/s].
+    pub fn exact_velocity(&self, t: f64) -> f64 {
+        let (alpha, beta) = self.rates();
+        let u0 = self.v0.abs();
+        (u0 * (-alpha * t).exp() / (1.0 + beta * u0 * self.g(t))).copysign(self.v0)
+    }
+
+    /// The closed-form distance travelled at time `t` [m].
+    pub fn exact_position(&self, t: f64) -> f64 {
+        let (_, beta) = self.rates();
+        let (u0, g) = (self.v0.abs(), self.g(t));
+        let x = if beta > 0.0 { (beta * u0 * g).ln_1p() / beta } else { u0 * g };
+        x.copysign(self.v0)
+    }
+}
