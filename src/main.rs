@@ -152,9 +152,11 @@ fn cmd_golden(names: &[String], fixtures: &Path) -> Result<ExitCode, Error> {
              command = \"porous-fsi golden {name}\"\n\
              code_version = \"porous-fsi {}\"\n\
              git_commit = \"{}\"\n\
+             git_tree_clean = {}\n\
              profile = \"{}\"\n",
             env!("CARGO_PKG_VERSION"),
-            git_commit(),
+            git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into()),
+            git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| s.is_empty()),
             if cfg!(debug_assertions) { "debug" } else { "release" },
         );
         table::write_atomic(&dir.join("PROVENANCE.toml"), provenance.as_bytes())?;
@@ -163,12 +165,8 @@ fn cmd_golden(names: &[String], fixtures: &Path) -> Result<ExitCode, Error> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into())
+/// The trimmed output of a git command, or None outside a checkout.
+fn git(args: &[&str]) -> Option<String> {
+    let o = std::process::Command::new("git").args(args).output().ok().filter(|o| o.status.success())?;
+    Some(String::from_utf8_lossy(&o.stdout).trim().to_string())
 }
