@@ -152,12 +152,16 @@ fn eq23_24_refuse_values_outside_their_domain() {
         }
     }
     for d in [0.0, -1e-3] {
-        assert!(matches!(Ergun::from_porosity(0.5, d, 1.8e-5, 1.2), Err(Error::Domain(f)) if f.path == "characteristic_length"));
+        assert!(
+            matches!(Ergun::from_porosity(0.5, d, 1.8e-5, 1.2), Err(Error::Domain(f)) if f.path == "characteristic_length")
+        );
         assert!(matches!(characteristic_length(0.5, d, 1.0), Err(Error::Domain(f)) if f.path == "volume"));
     }
     assert!(matches!(characteristic_length(1.2, 1.0, 1.0), Err(Error::Domain(f)) if f.path == "porosity"));
     for e in [0.0, -1e-4, f64::INFINITY] {
-        assert!(matches!(PorousLayer::new(Ergun::new(A, B).unwrap(), e), Err(Error::Domain(f)) if f.path == "thickness"));
+        assert!(
+            matches!(PorousLayer::new(Ergun::new(A, B).unwrap(), e), Err(Error::Domain(f)) if f.path == "thickness")
+        );
     }
 }
 
@@ -174,7 +178,12 @@ fn paper_table1_pressure_drops() {
     for r in rows {
         let ours = layer.pressure_drop(r.permeability_velocity);
         let rel = (ours - r.paper_numerical).abs() / r.paper_numerical;
-        eprintln!("v = {}: ours {ours:.1} Pa, paper {} Pa, {:+.2} %", r.permeability_velocity, r.paper_numerical, 100.0 * rel);
+        eprintln!(
+            "v = {}: ours {ours:.1} Pa, paper {} Pa, {:+.2} %",
+            r.permeability_velocity,
+            r.paper_numerical,
+            100.0 * rel
+        );
         assert!(rel < 0.035, "v = {}: {ours} vs {} ({:.2} %)", r.permeability_velocity, r.paper_numerical, 100.0 * rel);
     }
 }
@@ -186,5 +195,7 @@ fn paper_law_meets_the_fabric_specification() {
     let v = experimental::paper_layer().permeability_velocity(124.5);
     // The data file quotes 0.643 to three digits.
     assert!((v - 0.643).abs() < 1.5e-3, "{v}");
-    assert!(v > experimental::fabric("permeability_low").unwrap() && v < experimental::fabric("permeability_high").unwrap());
+    assert!(
+        v > experimental::fabric("permeability_low").unwrap() && v < experimental::fabric("permeability_high").unwrap()
+    );
 }

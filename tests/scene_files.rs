@@ -61,20 +61,32 @@ fn refused(text: &str, fragments: &[&str]) {
 
 #[test]
 fn unknown_key_is_named_with_what_is_allowed() {
-    refused(&bundled().replace("area = 1.0", "aera = 1.0"), &["scene.toml", "line 19", "`sheet.aera`", "unknown key", "area, density"]);
+    refused(
+        &bundled().replace("area = 1.0", "aera = 1.0"),
+        &["scene.toml", "line 19", "`sheet.aera`", "unknown key", "area, density"],
+    );
     refused(&format!("colour = \"red\"\n{}", bundled()), &["line 1, column 1", "`colour`", "unknown key"]);
 }
 
 #[test]
 fn wrong_type_is_named() {
-    refused(&bundled().replace("area = 1.0", "area = \"large\""), &["line 19", "`sheet.area`", "string \"large\"", "wrong type", "a number"]);
-    refused(&bundled().replace("drag_update = \"explicit\"", "drag_update = \"sometimes\""), &["`sheet.drag_update`", "sometimes", "\"implicit\""]);
+    refused(
+        &bundled().replace("area = 1.0", "area = \"large\""),
+        &["line 19", "`sheet.area`", "string \"large\"", "wrong type", "a number"],
+    );
+    refused(
+        &bundled().replace("drag_update = \"explicit\"", "drag_update = \"sometimes\""),
+        &["`sheet.drag_update`", "sometimes", "\"implicit\""],
+    );
 }
 
 #[test]
 fn out_of_range_values_are_all_listed_with_their_lines() {
     let text = bundled().replace("a = 1599174.0", "a = -5.0").replace("area = 1.0", "area = 0.0");
-    refused(&text, &["line 15, column 5: `porous.a` = -5: allowed a finite number >= 0", "line 19, column 8: `sheet.area` = 0"]);
+    refused(
+        &text,
+        &["line 15, column 5: `porous.a` = -5: allowed a finite number >= 0", "line 19, column 8: `sheet.area` = 0"],
+    );
     refused(&bundled().replace("end_time = 2.0e-3", "end_time = -1.0"), &["`run.end_time` = -1", "> 0"]);
     refused(&bundled().replace("dt = 1.0e-5", "dt = 1.0e-5\nsafety = 1.5"), &["`run.safety` = 1.5", "(0, 1]"]);
 }
@@ -134,6 +146,7 @@ fn run_writes_summary_and_history() {
     assert_eq!(history.lines().count(), 202, "header + t = 0 + 200 steps");
     let summary = std::fs::read_to_string(dir.path().join("out/summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 2);
-    let leftovers: Vec<_> = std::fs::read_dir(dir.path().join("out")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let leftovers: Vec<_> =
+        std::fs::read_dir(dir.path().join("out")).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(leftovers.len(), 2, "no temporary files left: {leftovers:?}");
 }

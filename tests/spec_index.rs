@@ -39,8 +39,15 @@ fn index() -> BTreeMap<u32, Row> {
     for line in text.lines().filter(|l| l.starts_with("| [")) {
         let c = cells(line);
         assert_eq!(c.len(), 6, "an index row has 6 cells (eq, formula, meaning, module, tests, status): {line}");
-        let eq: u32 = c[0].trim_matches(|ch| ch == '[' || ch == ']').parse().unwrap_or_else(|_| panic!("equation number in {line}"));
-        let row = Row { modules: items(&c[3]), tests: items(&c[4]), status: c[5].split_whitespace().next().unwrap_or("").to_string() };
+        let eq: u32 = c[0]
+            .trim_matches(|ch| ch == '[' || ch == ']')
+            .parse()
+            .unwrap_or_else(|_| panic!("equation number in {line}"));
+        let row = Row {
+            modules: items(&c[3]),
+            tests: items(&c[4]),
+            status: c[5].split_whitespace().next().unwrap_or("").to_string(),
+        };
         assert!(rows.insert(eq, row).is_none(), "equation [{eq}] is listed twice");
     }
     rows
@@ -59,7 +66,11 @@ fn statuses_are_known_and_implemented_rows_are_complete() {
     for (eq, row) in index() {
         assert!(["implemented", "partial", "planned"].contains(&row.status.as_str()), "[{eq}] status {:?}", row.status);
         if row.status != "planned" {
-            assert!(!row.modules.is_empty() && !row.tests.is_empty(), "[{eq}] is {} but names no module or test", row.status);
+            assert!(
+                !row.modules.is_empty() && !row.tests.is_empty(),
+                "[{eq}] is {} but names no module or test",
+                row.status
+            );
         }
     }
 }
@@ -68,11 +79,15 @@ fn statuses_are_known_and_implemented_rows_are_complete() {
 fn named_modules_and_tests_exist() {
     for (eq, row) in index() {
         for m in &row.modules {
-            assert!(m.starts_with("src/") && std::path::Path::new(m).is_file(), "[{eq}] names module {m}, which does not exist");
+            assert!(
+                m.starts_with("src/") && std::path::Path::new(m).is_file(),
+                "[{eq}] names module {m}, which does not exist"
+            );
         }
         for t in &row.tests {
             let (file, name) = t.split_once("::").unwrap_or_else(|| panic!("[{eq}] test {t} is not FILE::NAME"));
-            let src = std::fs::read_to_string(file).unwrap_or_else(|_| panic!("[{eq}] names test file {file}, which does not exist"));
+            let src = std::fs::read_to_string(file)
+                .unwrap_or_else(|_| panic!("[{eq}] names test file {file}, which does not exist"));
             assert!(src.contains(&format!("fn {name}(")), "[{eq}] names test {name}, which is not in {file}");
         }
     }

@@ -44,7 +44,12 @@ fn value_inside_tolerance_passes_and_just_past_fails_named() {
     let (_d, o) = setup(&GOLDEN.replace("0.001,1.5,", "0.001,1.5161,"));
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     let t = text(&o);
-    assert!(t.contains("velocity [m/s]") && t.contains("FAIL (1 rows)") && t.contains("row 2: golden 1.5, candidate 1.5161"), "{t}");
+    assert!(
+        t.contains("velocity [m/s]")
+            && t.contains("FAIL (1 rows)")
+            && t.contains("row 2: golden 1.5, candidate 1.5161"),
+        "{t}"
+    );
 }
 
 #[test]
