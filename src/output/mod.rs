@@ -2,5 +2,6 @@
 
 pub mod plot;
 pub mod table;
+pub mod vtk;
 
 pub use table::Table;
