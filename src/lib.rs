@@ -18,4 +18,5 @@ pub mod reproduce;
 pub mod run;
 pub mod scene;
 pub mod sheet;
+pub mod shell;
 pub mod verify;

@@ -1,0 +1,272 @@
+//! The fabric: Belytschko–Lin–Tsay shells (Eq 13–17) advanced by explicit central differences.
+//!
+//! State and time levels: positions `x` at tⁿ, velocities `v` and angular velocities `w` at
+//! tⁿ⁻½ (after [`Shell::step`], at tⁿ⁺½), stresses at tⁿ. One step:
+//! 1. internal forces from the stresses at xⁿ (element frames at xⁿ), external loads at xⁿ;
+//! 2. vⁿ⁺½ = vⁿ⁻½ + Δt M⁻¹(f_ext − f_int) (with optional mass-proportional damping), then the
+//!    velocity constraints (Eq 16);
+//! 3. velocity strains from vⁿ⁺½ on the mid-step geometry xⁿ + ½Δt vⁿ⁺½, stress update to tⁿ⁺¹
+//!    (hypoelastic in the co-rotational frame, Eq 15);
+//! 4. xⁿ⁺¹ = xⁿ + Δt vⁿ⁺½ (Eq 13, updated Lagrangian).
+//!
+//! Taking the strain rate on the mid-step geometry makes a rigid rotation strain-free exactly: the
+//! secant velocity of a rotation is a skew map of the mid-step positions (Cayley).
+
+pub mod blt;
+pub mod hencky;
+pub mod material;
+pub mod mesh;
+
+pub use material::Material;
+pub use mesh::Mesh;
+
+use crate::error::{Error, Result};
+use blt::Frame;
+use nalgebra::Vector3;
+
+/// Energies of a shell part since t = 0 [J].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Energies {
+    pub kinetic: f64,
+    pub internal: f64,
+    pub hourglass: f64,
+    /// Work done by the external loads.
+    pub external_work: f64,
+    /// Energy taken out by the mass-proportional damping.
+    pub damped: f64,
+}
+
+impl Energies {
+    /// kinetic + internal + hourglass + damped − external work: constant in an exact solution.
+    pub fn balance(&self) -> f64 {
+        self.kinetic + self.internal + self.hourglass + self.damped - self.external_work
+    }
+}
+
+/// Which degrees of freedom of a node are held (global axes): ux, uy, uz, θx, θy, θz.
+pub type Fixity = [bool; 6];
+
+pub const CLAMPED: Fixity = [true; 6];
+pub const PINNED: Fixity = [true, true, true, false, false, false];
+
+/// A shell part: one mesh, one material, one thickness.
+#[derive(Debug, Clone)]
+pub struct Shell {
+    pub mesh: Mesh,
+    pub material: Material,
+    /// Thickness h [m].
+    pub thickness: f64,
+    /// Hourglass coefficient [-] of the Belytschko–Tsay stiffness.
+    pub hourglass: f64,
+    /// Mass-proportional damping coefficient c [s⁻¹] (dynamic relaxation); 0 for dynamics.
+    pub damping: f64,
+    /// Current node positions [m], velocities [m/s], angular velocities [rad/s].
+    pub x: Vec<Vector3<f64>>,
+    pub v: Vec<Vector3<f64>>,
+    pub w: Vec<Vector3<f64>>,
+    /// Lumped mass [kg] and rotary inertia [kg m²] of each node.
+    pub mass: Vec<f64>,
+    pub inertia: Vec<f64>,
+    pub fixity: Vec<Fixity>,
+    /// Constant external nodal forces [N] (global axes).
+    pub nodal_force: Vec<Vector3<f64>>,
+    /// Uniform pressure [Pa] on every element, along the current element normal ê3 (follower).
+    pub pressure: f64,
+    /// Extra nodal forces for this step only (the coupling adds here); cleared by each step.
+    pub force_buffer: Vec<Vector3<f64>>,
+    /// `points` stress vectors per element: [σxx, σyy, σxy, σyz, σxz], local frame.
+    pub stress: Vec<[f64; 5]>,
+    pub hourglass_stress: Vec<[f64; 5]>,
+    pub points: usize,
+    pub energy: Energies,
+    pub time: f64,
+    f_int: Vec<Vector3<f64>>,
+    m_int: Vec<Vector3<f64>>,
+    started: bool,
+}
+
+impl Shell {
+    /// A shell at rest, unstressed, free. `points` is the number of Gauss points through the
+    /// thickness (1 = membrane only, no bending stiffness).
+    pub fn new(mesh: Mesh, material: Material, thickness: f64, points: usize, hourglass: f64) -> Shell {
+        let (nn, ne) = (mesh.nodes.len(), mesh.quads.len());
+        let mut mass = vec![0.0; nn];
+        let mut inertia = vec![0.0; nn];
+        for q in &mesh.quads {
+            let f = Frame::new(&q.map(|i| mesh.nodes[i]));
+            let m = material.density * thickness * f.area / 4.0;
+            // Rotary inertia scaled up from the physical ρh³/12 so that the rotations do not set
+            // the stable step (closures: shell rotary inertia).
+            let i_rot = m * (thickness * thickness + f.area) / 12.0;
+            for &n in q {
+                mass[n] += m;
+                inertia[n] += i_rot;
+            }
+        }
+        Shell {
+            x: mesh.nodes.clone(),
+            v: vec![Vector3::zeros(); nn],
+            w: vec![Vector3::zeros(); nn],
+            mass,
+            inertia,
+            fixity: vec![[false; 6]; nn],
+            nodal_force: vec![Vector3::zeros(); nn],
+            pressure: 0.0,
+            force_buffer: vec![Vector3::zeros(); nn],
+            stress: vec![[0.0; 5]; ne * points],
+            hourglass_stress: vec![[0.0; 5]; ne],
+            points,
+            energy: Energies::default(),
+            time: 0.0,
+            f_int: vec![Vector3::zeros(); nn],
+            m_int: vec![Vector3::zeros(); nn],
+            started: false,
+            mesh,
+            material,
+            thickness,
+            hourglass,
+            damping: 0.0,
+        }
+    }
+
+    fn corners(&self, e: usize, x: &[Vector3<f64>]) -> [Vector3<f64>; 4] {
+        self.mesh.quads[e].map(|i| x[i])
+    }
+
+    /// The element-based stable step: min over elements of L_s / c, L_s = A / (longest side),
+    /// c = √(E / (ρ(1 − ν²))), as explicit shell codes estimate it.
+    pub fn stable_dt(&self) -> f64 {
+        let c = self.material.wave_speed();
+        (0..self.mesh.quads.len())
+            .map(|e| {
+                let f = Frame::new(&self.corners(e, &self.x));
+                f.area / f.max_side / c
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Internal nodal forces and moments at the current positions and stresses.
+    pub fn internal_forces(&mut self) -> (&[Vector3<f64>], &[Vector3<f64>]) {
+        self.f_int.iter_mut().for_each(|f| *f = Vector3::zeros());
+        self.m_int.iter_mut().for_each(|f| *f = Vector3::zeros());
+        let np = self.points;
+        for e in 0..self.mesh.quads.len() {
+            let f = Frame::new(&self.corners(e, &self.x));
+            let (fo, mo) =
+                blt::internal_forces(&f, &self.stress[e * np..(e + 1) * np], &self.hourglass_stress[e], self.thickness);
+            for (k, &n) in self.mesh.quads[e].iter().enumerate() {
+                self.f_int[n] += fo[k];
+                self.m_int[n] += mo[k];
+            }
+        }
+        (&self.f_int, &self.m_int)
+    }
+
+    /// External forces at the current geometry: nodal loads, follower pressure, the step's buffer.
+    fn external_forces(&self) -> Vec<Vector3<f64>> {
+        let mut f: Vec<Vector3<f64>> = self.nodal_force.iter().zip(&self.force_buffer).map(|(a, b)| a + b).collect();
+        if self.pressure != 0.0 {
+            for e in 0..self.mesh.quads.len() {
+                let fr = Frame::new(&self.corners(e, &self.x));
+                let share = fr.r.row(2).transpose() * (self.pressure * fr.area / 4.0);
+                for &n in &self.mesh.quads[e] {
+                    f[n] += share;
+                }
+            }
+        }
+        f
+    }
+
+    /// One explicit step of length `dt` (see the module doc for the order of operations).
+    pub fn step(&mut self, dt: f64) {
+        self.internal_forces();
+        let f_ext = self.external_forces();
+        // The first step starts from velocities at t = 0 and goes half a step to t = ½Δt.
+        let h = if self.started { dt } else { 0.5 * dt };
+        let damp = 0.5 * self.damping * h;
+        let mut damped = 0.0;
+        for n in 0..self.x.len() {
+            let a = (f_ext[n] - self.f_int[n]) / self.mass[n];
+            let al = -self.m_int[n] / self.inertia[n];
+            let (v0, w0) = (self.v[n], self.w[n]);
+            self.v[n] = ((1.0 - damp) * v0 + h * a) / (1.0 + damp);
+            self.w[n] = ((1.0 - damp) * w0 + h * al) / (1.0 + damp);
+            self.constrain(n);
+            let vm = 0.5 * (v0 + self.v[n]);
+            let wm = 0.5 * (w0 + self.w[n]);
+            damped += h * self.damping * (self.mass[n] * vm.norm_squared() + self.inertia[n] * wm.norm_squared());
+            self.energy.external_work += dt * f_ext[n].dot(&self.v[n]);
+        }
+        self.energy.damped += damped;
+        self.force_buffer.iter_mut().for_each(|f| *f = Vector3::zeros());
+        self.started = true;
+        self.advance(dt);
+    }
+
+    fn constrain(&mut self, n: usize) {
+        let fx = self.fixity[n];
+        for k in 0..3 {
+            if fx[k] {
+                self.v[n][k] = 0.0;
+            }
+            if fx[k + 3] {
+                self.w[n][k] = 0.0;
+            }
+        }
+    }
+
+    /// Steps 3–4 with the current velocities: stress update on the mid-step geometry, then the
+    /// positions. Also used directly to impose a prescribed motion (Eq 16).
+    pub fn advance(&mut self, dt: f64) {
+        let np = self.points;
+        let section = blt::Section { material: self.material, thickness: self.thickness, hourglass: self.hourglass };
+        let mid: Vec<Vector3<f64>> = self.x.iter().zip(&self.v).map(|(x, v)| x + v * (0.5 * dt)).collect();
+        for e in 0..self.mesh.quads.len() {
+            let q = self.mesh.quads[e];
+            let f = Frame::new(&q.map(|i| mid[i]));
+            let r = blt::rates(&f, &q.map(|i| self.v[i]), &q.map(|i| self.w[i]));
+            let (wi, wh) = blt::update_stress(
+                &f,
+                &section,
+                &r,
+                dt,
+                &mut self.stress[e * np..(e + 1) * np],
+                &mut self.hourglass_stress[e],
+            );
+            self.energy.internal += wi;
+            self.energy.hourglass += wh;
+        }
+        for (x, v) in self.x.iter_mut().zip(&self.v) {
+            *x += v * dt;
+        }
+        self.energy.kinetic = 0.5
+            * (0..self.x.len())
+                .map(|n| self.mass[n] * self.v[n].norm_squared() + self.inertia[n] * self.w[n].norm_squared())
+                .sum::<f64>();
+        self.time += dt;
+    }
+
+    /// Node displacements from the reference mesh [m].
+    pub fn displacement(&self) -> Vec<Vector3<f64>> {
+        self.x.iter().zip(&self.mesh.nodes).map(|(x, x0)| x - x0).collect()
+    }
+
+    /// NaN or a flipped element stops a run; says which element and when.
+    pub fn check_state(&self, step: usize) -> Result<()> {
+        for (e, q) in self.mesh.quads.iter().enumerate() {
+            let c = q.map(|i| self.x[i]);
+            let n = (c[2] - c[0]).cross(&(c[3] - c[1])).norm();
+            if !n.is_finite() || n == 0.0 {
+                return Err(Error::Unstable {
+                    time: self.time,
+                    step,
+                    diagnosis: format!(
+                        "shell element {e} (nodes {q:?}) collapsed or became NaN; stable step estimate {:.4e} s",
+                        self.stable_dt()
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
