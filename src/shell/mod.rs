@@ -78,7 +78,13 @@ pub struct Shell {
     pub stress: Vec<[f64; 5]>,
     pub hourglass_stress: Vec<[f64; 5]>,
     pub points: usize,
+    /// Running energies: internal and hourglass at the last stress update (tⁿ⁺¹ after a step),
+    /// kinetic of the last velocities (tⁿ⁺½).
     pub energy: Energies,
+    /// All energies at one time level, tⁿ, the start of the last step: the kinetic energy from the
+    /// mean of the velocities at tⁿ⁻½ and tⁿ⁺½. Use this one for energy balances: mixing time levels
+    /// (half-step kinetic, full-step internal) shows a spurious O(ωΔt) exchange.
+    pub energy_n: Energies,
     pub time: f64,
     f_int: Vec<Vector3<f64>>,
     m_int: Vec<Vector3<f64>>,
@@ -95,9 +101,10 @@ impl Shell {
         for q in &mesh.quads {
             let f = Frame::new(&q.map(|i| mesh.nodes[i]));
             let m = material.density * thickness * f.area / 4.0;
-            // Rotary inertia scaled up from the physical ρh³/12 so that the rotations do not set
-            // the stable step (closures: shell rotary inertia).
-            let i_rot = m * (thickness * thickness + f.area) / 12.0;
+            // Rotary inertia scaled up from the physical m h²/12 so that the rotations do not set
+            // the stable step: with I = m (h² + 3A)/12 the shear-rotation mode has
+            // ω² = 12κG/(ρ(h² + 3A)) ≤ (5/12)(1 − ν) (2c/L_s)² (closures: shell rotary inertia).
+            let i_rot = m * (thickness * thickness + 3.0 * f.area) / 12.0;
             for &n in q {
                 mass[n] += m;
                 inertia[n] += i_rot;
@@ -117,6 +124,7 @@ impl Shell {
             hourglass_stress: vec![[0.0; 5]; ne],
             points,
             energy: Energies::default(),
+            energy_n: Energies::default(),
             time: 0.0,
             f_int: vec![Vector3::zeros(); nn],
             m_int: vec![Vector3::zeros(); nn],
@@ -184,7 +192,7 @@ impl Shell {
         // The first step starts from velocities at t = 0 and goes half a step to t = ½Δt.
         let h = if self.started { dt } else { 0.5 * dt };
         let damp = 0.5 * self.damping * h;
-        let mut damped = 0.0;
+        let (mut damped, mut kinetic, mut work) = (0.0, 0.0, 0.0);
         for n in 0..self.x.len() {
             let a = (f_ext[n] - self.f_int[n]) / self.mass[n];
             let al = -self.m_int[n] / self.inertia[n];
@@ -195,8 +203,13 @@ impl Shell {
             let vm = 0.5 * (v0 + self.v[n]);
             let wm = 0.5 * (w0 + self.w[n]);
             damped += h * self.damping * (self.mass[n] * vm.norm_squared() + self.inertia[n] * wm.norm_squared());
-            self.energy.external_work += dt * f_ext[n].dot(&self.v[n]);
+            kinetic += 0.5 * (self.mass[n] * vm.norm_squared() + self.inertia[n] * wm.norm_squared());
+            work += dt * f_ext[n].dot(&self.v[n]);
         }
+        // The snapshot at tⁿ: work and damping counted to tⁿ (the previous steps), the kinetic
+        // energy of the mean velocity (on the first step, the initial velocity itself).
+        self.energy_n = Energies { kinetic, ..self.energy };
+        self.energy.external_work += work;
         self.energy.damped += damped;
         self.force_buffer.iter_mut().for_each(|f| *f = Vector3::zeros());
         self.started = true;

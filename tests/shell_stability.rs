@@ -1,0 +1,89 @@
+//! The shell's stable step: the element estimate L_s / c against the true limit 2 / ω_max of a
+//! small mesh, from its assembled stiffness (finite differences of the internal forces) and lumped
+//! mass; then fixed steps 10 % above and below the true limit.
+
+use nalgebra::{DMatrix, SymmetricEigen, Vector3};
+use porous_fsi::shell::{Material, Mesh, Shell, CLAMPED};
+
+/// A 4 × 3 plate clamped on one edge, irregular enough to have distinct element sizes.
+fn small_shell() -> Shell {
+    let mut mesh = Mesh::rectangle(0.4, 0.3, 4, 3);
+    for (k, p) in mesh.nodes.iter_mut().enumerate() {
+        if p.x > 1e-12 && p.x < 0.4 - 1e-12 && p.y > 1e-12 && p.y < 0.3 - 1e-12 {
+            p.x += 0.012 * ((k * 7) % 5) as f64 - 0.024;
+            p.y += 0.010 * ((k * 3) % 4) as f64 - 0.015;
+        }
+    }
+    let mat = Material { young: 7.0e10, poisson: 0.3, density: 2700.0, no_compression: false };
+    let mut s = Shell::new(mesh, mat, 0.004, 3, 0.05);
+    for i in s.mesh.select(|x| x.x < 1e-12) {
+        s.fixity[i] = CLAMPED;
+    }
+    s
+}
+
+/// ω_max² of M⁻¹K: K column j is the internal force after a unit motion of dof j, divided by its
+/// size δ (linear response from the unstressed state; geometric terms are O(δ)).
+fn omega_max(s: &Shell) -> f64 {
+    let n = s.x.len();
+    let free: Vec<usize> = (0..6 * n).filter(|&d| !s.fixity[d / 6][d % 6]).collect();
+    let m = free.len();
+    let delta = 1e-9;
+    let mut k = DMatrix::zeros(m, m);
+    for (col, &d) in free.iter().enumerate() {
+        let mut t = s.clone();
+        let (node, c) = (d / 6, d % 6);
+        if c < 3 {
+            t.v[node][c] = delta;
+        } else {
+            t.w[node][c - 3] = delta;
+        }
+        t.advance(1.0);
+        let (f, mo) = t.internal_forces();
+        for (row, &e) in free.iter().enumerate() {
+            k[(row, col)] = if e % 6 < 3 { f[e / 6][e % 6] } else { mo[e / 6][e % 6 - 3] } / delta;
+        }
+    }
+    let k = 0.5 * (&k + k.transpose());
+    let mass: Vec<f64> = free.iter().map(|&d| if d % 6 < 3 { s.mass[d / 6] } else { s.inertia[d / 6] }).collect();
+    let a = DMatrix::from_fn(m, m, |i, j| k[(i, j)] / (mass[i] * mass[j]).sqrt());
+    SymmetricEigen::new(a).eigenvalues.iter().fold(0.0_f64, |x, &y| x.max(y)).sqrt()
+}
+
+/// Largest |v| after `steps` fixed steps from a small random-looking initial velocity.
+fn growth(dt: f64, steps: usize) -> f64 {
+    let mut s = small_shell();
+    for i in 0..s.x.len() {
+        if !s.fixity[i][0] {
+            let k = i as f64;
+            s.v[i] = Vector3::new((1.3 * k).sin(), (2.1 * k).cos(), (0.7 * k).sin()) * 1e-3;
+            s.w[i] = Vector3::new((0.3 * k).cos(), (1.7 * k).sin(), 0.0) * 1e-3;
+        }
+    }
+    for _ in 0..steps {
+        s.step(dt);
+    }
+    // NaN counts as unbounded growth (f64::max would drop it).
+    s.v.iter().map(|v| v.norm()).fold(0.0, |a, b| if b.is_nan() || a.is_nan() { f64::NAN } else { a.max(b) })
+}
+
+#[test]
+fn element_estimate_is_safe_and_close_to_the_true_limit() {
+    let s = small_shell();
+    let limit = 2.0 / omega_max(&s);
+    let estimate = s.stable_dt();
+    eprintln!(
+        "true limit 2/omega_max = {limit:.4e} s, element estimate L_s/c = {estimate:.4e} s, ratio {:.3}",
+        estimate / limit
+    );
+    assert!(estimate <= limit, "the estimate must never exceed the true limit");
+    // Not needlessly small: explicit codes lose at most a factor 2 here.
+    assert!(estimate >= 0.5 * limit, "estimate {estimate:e} vs limit {limit:e}");
+
+    let below = growth(0.9 * limit, 3000);
+    let above = growth(1.1 * limit, 3000);
+    eprintln!("largest |v| after 3000 steps: 0.9x limit {below:.3e} m/s, 1.1x limit {above:.3e} m/s (start 1.7e-3)");
+    // Bounded: energy conservation keeps |v| near its start; unstable: exponential growth.
+    assert!(below < 1e-2, "{below}");
+    assert!(above.is_nan() || above > 1e3, "{above}");
+}
