@@ -104,8 +104,8 @@ fn main() -> ExitCode {
 /// Runs the scene into `out`: summary and history, written whole; on instability, what was reached.
 fn cmd_run(scene_path: &Path, out: &Path, progress: bool) -> Result<ExitCode, Error> {
     let scene = Scene::load(scene_path)?;
-    let output = run::run(&scene, progress)?;
     table::create_dir(out)?;
+    let output = run::run(&scene, Some(out), progress)?;
     output.history.write(&out.join("history.csv"))?;
     output.summary.write(&out.join("summary.csv"))?;
     match output.failure {
@@ -140,7 +140,7 @@ fn cmd_golden(names: &[String], fixtures: &Path) -> Result<ExitCode, Error> {
             }
         }
         let scene = Scene::load(&scene_path)?;
-        let output = run::run(&scene, false)?;
+        let output = run::run(&scene, None, false)?;
         if let Some(e) = output.failure {
             return Err(e);
         }

@@ -1,11 +1,46 @@
-//! Running a scene: build the parts it declares, check the time step, step to the end, and collect
-//! the history and summary tables.
+//! Running a scene: build the parts it declares, check the time step, step them together to the
+//! end, and collect the history and summary tables.
+//!
+//! Each part (the 0-D sheet, a shell; the fluid and the coupling in later issues) offers the same
+//! few things to the loop through [`Part`]: its stable step, one step, a history row, a summary.
+//! The loop takes one Δt for all parts: the scene's fixed one, or `safety` × the smallest limit.
 
-use crate::error::{Error, FieldError, Result};
+use crate::error::{Error, FieldError, LocatedFieldError, Result};
 use crate::output::Table;
-use crate::scene::{DragUpdate, Scene};
+use crate::scene::Scene;
 use crate::sheet::Sheet;
+use crate::shell::part::ShellPart;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::Path;
+
+/// What the step loop needs of a part of the model.
+pub trait Part {
+    /// What the part is: `"sheet"`, `"shell"` (later `"fluid"`, `"coupling"`).
+    fn name(&self) -> &'static str;
+    /// The largest stable step now [s] (∞ when there is none).
+    fn stable_dt(&self) -> f64;
+    /// The step the automatic control takes with the scene's safety factor [s].
+    fn auto_dt(&self, safety: f64) -> f64 {
+        safety * self.stable_dt()
+    }
+    /// What the stable limit is, in words, for messages.
+    fn limit_name(&self) -> String;
+    /// One step of length `dt` from `time`; an error stops the run with a diagnosis.
+    fn step(&mut self, dt: f64, time: f64, step: usize) -> Result<()>;
+    /// Names (with units) of this part's history columns, after `time [s]` and `dt [s]`.
+    fn history_columns(&self) -> Vec<String>;
+    fn history_row(&self, time: f64) -> Vec<f64>;
+    /// Names and values of this part's summary, after the loop's own columns.
+    fn summary(&self, time: f64) -> (Vec<String>, Vec<f64>);
+    /// Writes frame `k` for ParaView into `dir` (parts without a mesh write nothing).
+    fn write_frame(&self, _dir: &Path, _k: usize) -> Result<()> {
+        Ok(())
+    }
+    /// Writes the part's own end-of-run outputs (profiles, plots) into `dir`.
+    fn finish(&self, _dir: &Path) -> Result<()> {
+        Ok(())
+    }
+}
 
 /// What a run produced. `failure` is set when the run stopped early (instability); the tables then
 /// hold everything up to the last good step.
@@ -16,23 +51,44 @@ pub struct RunOutput {
     pub failure: Option<Error>,
 }
 
-/// Errors in the scene that only show once its parts are built: a fixed Δt above the stable limit.
+/// The parts a validated scene declares, and only those.
+pub fn build(scene: &Scene) -> std::result::Result<Vec<Box<dyn Part>>, FieldError> {
+    let mut parts: Vec<Box<dyn Part>> = Vec::new();
+    if let (Some(sheet), Some(porous)) = (&scene.sheet, &scene.porous) {
+        let layer = porous.layer().map_err(|e| match e {
+            Error::Domain(f) => f,
+            other => FieldError::new("porous", other, "a valid porous law"),
+        })?;
+        parts.push(Box::new(Sheet::new(sheet, layer)));
+    }
+    if let Some(shell) = &scene.shell {
+        parts.push(Box::new(ShellPart::new(shell)?));
+    }
+    Ok(parts)
+}
+
+/// Errors in the scene that only show once its parts are built: a selection that holds no node,
+/// a fixed Δt above a stable limit, too many steps.
 pub fn check_time_step(scene: &Scene) -> Vec<FieldError> {
+    let parts = match build(scene) {
+        Ok(p) => p,
+        Err(e) => return vec![e],
+    };
     let mut errs = Vec::new();
-    let Some(sheet) = build_sheet(scene) else { return errs };
     let run = &scene.run;
     if let Some(dt) = run.dt {
-        let limit = sheet.stable_dt();
-        if dt > limit && !run.allow_unstable_dt {
-            errs.push(FieldError::new(
-                "run.dt",
-                format!("{dt:e} s"),
-                format!(
-                    "<= {limit:.4e} s, the explicit Ergun drag limit 2m/k of the sheet at its initial velocity \
-                     (k = A e (a + 2b|v|)); or sheet.drag_update = \"implicit\"; or run.allow_unstable_dt = true \
-                     to study the instability"
-                ),
-            ));
+        for p in &parts {
+            let limit = p.stable_dt();
+            if dt > limit && !run.allow_unstable_dt {
+                errs.push(FieldError::new(
+                    "run.dt",
+                    format!("{dt:e} s"),
+                    format!(
+                        "<= {limit:.4e} s, {}; or run.allow_unstable_dt = true to study the instability",
+                        p.limit_name()
+                    ),
+                ));
+            }
         }
         let steps = (run.end_time / dt).ceil();
         if steps > run.max_steps as f64 {
@@ -46,114 +102,100 @@ pub fn check_time_step(scene: &Scene) -> Vec<FieldError> {
     errs
 }
 
-fn build_sheet(scene: &Scene) -> Option<Sheet> {
-    let layer = scene.porous.as_ref()?.layer().ok()?;
-    Some(Sheet::new(scene.sheet.as_ref()?, layer))
-}
-
-const SHEET_HISTORY: [&str; 9] = [
-    "time [s]",
-    "dt [s]",
-    "velocity [m/s]",
-    "exact_velocity [m/s]",
-    "position [m]",
-    "exact_position [m]",
-    "pressure_drop [Pa]",
-    "drag_force [N]",
-    "kinetic_energy [J]",
-];
-
-/// Runs a validated scene. `progress` draws a progress bar on stderr when it is a terminal.
-pub fn run(scene: &Scene, progress: bool) -> Result<RunOutput> {
+/// Runs a validated scene. VTK frames and the parts' own outputs go to `out` when given;
+/// `progress` draws a progress bar on stderr when it is a terminal.
+pub fn run(scene: &Scene, out: Option<&Path>, progress: bool) -> Result<RunOutput> {
+    let scene_error = |fields: Vec<FieldError>| Error::Scene {
+        file: "scene".into(),
+        fields: fields.into_iter().map(|field| LocatedFieldError { field, location: None }).collect(),
+    };
     let errs = check_time_step(scene);
     if !errs.is_empty() {
-        return Err(Error::Scene {
-            file: "scene".into(),
-            fields: errs.into_iter().map(|field| crate::error::LocatedFieldError { field, location: None }).collect(),
-        });
+        return Err(scene_error(errs));
     }
-    let mut sheet = build_sheet(scene).ok_or_else(|| Error::Read {
-        file: "scene".into(),
-        message: "the scene has no part to run (validate it first)".into(),
-    })?;
+    let mut parts = build(scene).map_err(|e| scene_error(vec![e]))?;
     let run = &scene.run;
-    let bar = progress_bar(progress, run.end_time);
-    let mut history = Table::new(SHEET_HISTORY);
-    let record = |h: &mut Table, s: &Sheet, t: f64, dt: f64| {
-        let v = s.velocity;
-        h.push(vec![
-            t,
-            dt,
-            v,
-            s.exact_velocity(t),
-            s.position,
-            s.exact_position(t),
-            s.layer.pressure_drop(v),
-            s.force(v),
-            0.5 * s.mass * v * v,
-        ]);
+    let vtk_dir = match (out, scene.output.vtk_every) {
+        (Some(dir), n) if n > 0 => {
+            let d = dir.join("vtk");
+            crate::output::table::create_dir(&d)?;
+            Some(d)
+        }
+        _ => None,
     };
-    record(&mut history, &sheet, 0.0, 0.0);
+    let mut frames = 0;
+    let mut write_frames = |parts: &[Box<dyn Part>]| -> Result<()> {
+        if let Some(d) = &vtk_dir {
+            for p in parts {
+                p.write_frame(d, frames)?;
+            }
+            frames += 1;
+        }
+        Ok(())
+    };
+    let mut columns = vec!["time [s]".to_string(), "dt [s]".to_string()];
+    for p in &parts {
+        columns.extend(p.history_columns());
+    }
+    let mut history = Table::new(columns);
+    let record = |h: &mut Table, parts: &[Box<dyn Part>], t: f64, dt: f64| {
+        let mut row = vec![t, dt];
+        for p in parts {
+            row.extend(p.history_row(t));
+        }
+        h.push(row);
+    };
+    record(&mut history, &parts, 0.0, 0.0);
+    write_frames(&parts)?;
+    let bar = progress_bar(progress);
     let (mut t, mut step) = (0.0_f64, 0_usize);
-    let (mut dt_min, mut dt_max, mut err_max) = (f64::INFINITY, 0.0_f64, 0.0_f64);
+    let (mut dt_min, mut dt_max) = (f64::INFINITY, 0.0_f64);
     let mut failure = None;
-    while t < run.end_time * (1.0 - 1e-14) {
+    'time: while t < run.end_time * (1.0 - 1e-14) {
         if step as u64 >= run.max_steps {
-            failure = Some(Error::Scene {
-                file: "scene".into(),
-                fields: vec![crate::error::LocatedFieldError {
-                    field: FieldError::new(
-                        "run.max_steps",
-                        run.max_steps,
-                        format!("enough steps to reach t = {} s", run.end_time),
-                    ),
-                    location: None,
-                }],
-            });
+            failure = Some(scene_error(vec![FieldError::new(
+                "run.max_steps",
+                run.max_steps,
+                format!("enough steps to reach t = {} s", run.end_time),
+            )]));
             break;
         }
-        let dt = step_length(run.dt.unwrap_or_else(|| sheet.auto_dt(run.safety)), run.end_time - t);
-        if let Err(e) = sheet.step(dt, t, step) {
-            failure = Some(e);
-            break;
+        let wanted =
+            run.dt.unwrap_or_else(|| parts.iter().map(|p| p.auto_dt(run.safety)).fold(f64::INFINITY, f64::min));
+        let dt = step_length(wanted, run.end_time - t);
+        for p in parts.iter_mut() {
+            if let Err(e) = p.step(dt, t, step) {
+                failure = Some(e);
+                break 'time;
+            }
         }
         t = if run.end_time - t - dt < 1e-9 * dt { run.end_time } else { t + dt };
         step += 1;
         (dt_min, dt_max) = (dt_min.min(dt), dt_max.max(dt));
-        err_max = err_max.max((sheet.velocity - sheet.exact_velocity(t)).abs() / sheet.v0.abs());
-        if step as u64 % run.history_every == 0 || t >= run.end_time {
-            record(&mut history, &sheet, t, dt);
+        let last = t >= run.end_time;
+        if step as u64 % run.history_every == 0 || last {
+            record(&mut history, &parts, t, dt);
         }
-        bar.set_position(progress_units(t, run.end_time));
+        if vtk_dir.is_some() && (step as u64 % scene.output.vtk_every == 0 || last) {
+            write_frames(&parts)?;
+        }
+        bar.set_position((1000.0 * t / run.end_time).round() as u64);
     }
     bar.finish_and_clear();
-    let limit0 = sheet.explicit_limit(sheet.v0);
-    let mut summary = Table::new([
-        "end_time [s]",
-        "steps [-]",
-        "dt_min [s]",
-        "dt_max [s]",
-        "explicit_dt_limit_initial [s]",
-        "implicit_drag [-]",
-        "final_velocity [m/s]",
-        "exact_final_velocity [m/s]",
-        "max_velocity_error_relative [-]",
-        "final_position [m]",
-        "exact_final_position [m]",
-    ]);
-    summary.push(vec![
-        t,
-        step as f64,
-        dt_min,
-        dt_max,
-        limit0,
-        f64::from(u8::from(sheet.update == DragUpdate::Implicit)),
-        sheet.velocity,
-        sheet.exact_velocity(t),
-        err_max,
-        sheet.position,
-        sheet.exact_position(t),
-    ]);
+    let mut names = vec!["end_time [s]".to_string(), "steps [-]".into(), "dt_min [s]".into(), "dt_max [s]".into()];
+    let mut values = vec![t, step as f64, dt_min, dt_max];
+    for p in &parts {
+        let (n, v) = p.summary(t);
+        names.extend(n);
+        values.extend(v);
+    }
+    let mut summary = Table::new(names);
+    summary.push(values);
+    if let Some(dir) = out {
+        for p in &parts {
+            p.finish(dir)?;
+        }
+    }
     Ok(RunOutput { summary, history, failure })
 }
 
@@ -167,11 +209,7 @@ fn step_length(dt: f64, remaining: f64) -> f64 {
     }
 }
 
-fn progress_units(t: f64, end: f64) -> u64 {
-    (1000.0 * t / end).round() as u64
-}
-
-fn progress_bar(enabled: bool, _end: f64) -> ProgressBar {
+fn progress_bar(enabled: bool) -> ProgressBar {
     if !enabled {
         return ProgressBar::hidden();
     }

@@ -27,6 +27,8 @@ pub struct Sheet {
     /// Velocity [m/s] (at the end of the last step) and position [m].
     pub velocity: f64,
     pub position: f64,
+    /// Largest |v − v_exact| / |v₀| over the steps taken.
+    pub max_error: f64,
 }
 
 impl Sheet {
@@ -40,6 +42,7 @@ impl Sheet {
             v0: spec.initial_velocity,
             velocity: spec.initial_velocity,
             position: 0.0,
+            max_error: 0.0,
         }
     }
 
@@ -97,6 +100,7 @@ impl Sheet {
         }
         self.velocity = next;
         self.position += dt * next;
+        self.max_error = self.max_error.max((next - self.exact_velocity(time + dt)).abs() / self.v0.abs());
         Ok(())
     }
 
@@ -128,5 +132,78 @@ impl Sheet {
         let (u0, g) = (self.v0.abs(), self.g(t));
         let x = if beta > 0.0 { (beta * u0 * g).ln_1p() / beta } else { u0 * g };
         x.copysign(self.v0)
+    }
+}
+
+impl crate::run::Part for Sheet {
+    fn name(&self) -> &'static str {
+        "sheet"
+    }
+
+    fn stable_dt(&self) -> f64 {
+        Sheet::stable_dt(self)
+    }
+
+    fn auto_dt(&self, safety: f64) -> f64 {
+        Sheet::auto_dt(self, safety)
+    }
+
+    fn limit_name(&self) -> String {
+        "the explicit Ergun drag limit 2m/k of the sheet at its initial velocity (k = A e (a + 2b|v|)); \
+         or sheet.drag_update = \"implicit\""
+            .into()
+    }
+
+    fn step(&mut self, dt: f64, time: f64, step: usize) -> Result<()> {
+        Sheet::step(self, dt, time, step)
+    }
+
+    fn history_columns(&self) -> Vec<String> {
+        [
+            "velocity [m/s]",
+            "exact_velocity [m/s]",
+            "position [m]",
+            "exact_position [m]",
+            "pressure_drop [Pa]",
+            "drag_force [N]",
+            "kinetic_energy [J]",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    fn history_row(&self, t: f64) -> Vec<f64> {
+        let v = self.velocity;
+        vec![
+            v,
+            self.exact_velocity(t),
+            self.position,
+            self.exact_position(t),
+            self.layer.pressure_drop(v),
+            self.force(v),
+            0.5 * self.mass * v * v,
+        ]
+    }
+
+    fn summary(&self, t: f64) -> (Vec<String>, Vec<f64>) {
+        let names = [
+            "explicit_dt_limit_initial [s]",
+            "implicit_drag [-]",
+            "final_velocity [m/s]",
+            "exact_final_velocity [m/s]",
+            "max_velocity_error_relative [-]",
+            "final_position [m]",
+            "exact_final_position [m]",
+        ];
+        let values = vec![
+            self.explicit_limit(self.v0),
+            f64::from(u8::from(self.update == DragUpdate::Implicit)),
+            self.velocity,
+            self.exact_velocity(t),
+            self.max_error,
+            self.position,
+            self.exact_position(t),
+        ];
+        (names.map(String::from).to_vec(), values)
     }
 }

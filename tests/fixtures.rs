@@ -9,7 +9,7 @@ use std::path::Path;
 /// Runs `fixtures/scenes/NAME.toml` into a temporary directory and verifies both tables.
 fn reproduces_golden(name: &str) {
     let scene = Scene::load(&Path::new("fixtures/scenes").join(format!("{name}.toml"))).unwrap();
-    let out = run::run(&scene, false).unwrap();
+    let out = run::run(&scene, None, false).unwrap();
     assert!(out.failure.is_none(), "{name}: {:?}", out.failure);
     let dir = tempfile::tempdir().unwrap();
     for (file, table) in [("history.csv", &out.history), ("summary.csv", &out.summary)] {
@@ -88,4 +88,18 @@ fn experimental_fixtures_match_the_shared_data() {
         n += 1;
     }
     assert!(n >= 5);
+}
+
+/// The golden membrane against the literature's Hencky constant K = 0.6535 (ν = 0.3), not our own
+/// shooting solution: the centre deflection is within 1 % (the mesh error of this 256-element disc
+/// is 0.3 %, tests/shell_hencky.rs).
+#[test]
+fn golden_membrane_agrees_with_hencky() {
+    let mut r = csv::Reader::from_path("fixtures/golden/membrane_pressure/summary.csv").unwrap();
+    let h = r.headers().unwrap().clone();
+    let row = r.records().next().unwrap().unwrap();
+    let w = row[h.iter().position(|c| c == "centre_deflection [m]").unwrap()].parse::<f64>().unwrap();
+    let (a, q, e, t) = (0.5_f64, 300.0, 0.4309e9, 1.016e-4);
+    let w0 = 0.6535 * a * (q * a / (e * t)).cbrt();
+    assert!((w / w0 - 1.0).abs() < 0.01, "{w} vs {w0}");
 }

@@ -132,7 +132,7 @@ fn scene_refuses_a_step_above_the_limit() {
     // stiffness a + 2b|v| overstates the secant a + b|v| that one step of a nonlinear drag feels.)
     let allowed = text.replace("dt = 1.0e-5 ", "allow_unstable_dt = true\ndt = 3.8e-4 ");
     let scene = Scene::parse(&allowed, Path::new("allowed.toml")).unwrap();
-    let out = run::run(&scene, false).unwrap();
+    let out = run::run(&scene, None, false).unwrap();
     assert!(matches!(out.failure, Some(Error::Unstable { .. })));
     assert!(!out.history.rows.is_empty(), "history up to the failure is kept");
 }

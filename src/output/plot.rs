@@ -39,13 +39,24 @@ impl Series {
     }
 }
 
-/// One chart: title, axis labels with units, series.
+/// One chart: title, axis labels with units, series, and the corner for the legend.
 #[derive(Debug, Clone)]
 pub struct Plot {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    pub legend: Legend,
+}
+
+/// The corner where the legend goes (pick the one the data leave empty).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Legend {
+    #[default]
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
 }
 
 fn register_font() {
@@ -59,7 +70,18 @@ fn register_font() {
 
 impl Plot {
     pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
-        Self { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: Vec::new() }
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            legend: Legend::default(),
+        }
+    }
+
+    pub fn legend(mut self, at: Legend) -> Self {
+        self.legend = at;
+        self
     }
 
     pub fn with(mut self, s: Series) -> Self {
@@ -132,7 +154,12 @@ impl Plot {
         }
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
+            .position(match self.legend {
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::UpperRight => SeriesLabelPosition::UpperRight,
+                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+                Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .label_font(("sans-serif", 15))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)

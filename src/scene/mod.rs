@@ -9,7 +9,7 @@
 mod locate;
 mod spec;
 
-pub use spec::{DragUpdate, Meta, PorousSpec, RunSpec, Scene, SheetSpec};
+pub use spec::{DragUpdate, Meta, OutputSpec, PorousSpec, RunSpec, Scene, SheetSpec};
 
 use crate::error::{Error, FieldError, LocatedFieldError, Result};
 use std::path::Path;

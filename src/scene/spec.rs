@@ -3,6 +3,7 @@
 
 use crate::error::{check, FieldError};
 use crate::porous::{self, Ergun, PorousLayer};
+use crate::shell::config::ShellSpec;
 use serde::{Deserialize, Serialize};
 
 /// A whole scene. Only the sections present are built: a scene without `[fluid]` has no fluid.
@@ -20,6 +21,22 @@ pub struct Scene {
     /// A rigid porous sheet moving through still fluid (the 0-D model of Eq 19–20).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sheet: Option<SheetSpec>,
+    /// A Belytschko–Lin–Tsay shell part (Eq 13–17).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell: Option<ShellSpec>,
+    /// What is written besides summary.csv and history.csv.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `[output]`: files written besides the two tables.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Write VTK frames of the meshes (DIR/vtk/NAME_0000.vtk, …) every this many steps, and at the
+    /// first and last; 0 writes none. Default 0.
+    #[serde(default)]
+    pub vtk_every: u64,
 }
 
 /// `[scene]`: what the scene is, for people.
@@ -146,8 +163,15 @@ impl Scene {
                 errs.push(FieldError::new("porous", "(missing)", "a [porous] section: the sheet needs its porous law"));
             }
         }
-        if self.sheet.is_none() {
-            errs.push(FieldError::new("(top level)", "no part to run", "at least one of the sections [sheet]"));
+        if let Some(s) = &self.shell {
+            s.validate("shell", errs);
+        }
+        if self.sheet.is_none() && self.shell.is_none() {
+            errs.push(FieldError::new(
+                "(top level)",
+                "no part to run",
+                "at least one of the sections [sheet], [shell]",
+            ));
         }
     }
 }

@@ -97,6 +97,21 @@ impl Mesh {
         Mesh { nodes, quads }
     }
 
+    /// The nodes on the free edge: those of edges that belong to one element only.
+    pub fn boundary_nodes(&self) -> Vec<usize> {
+        let mut count = std::collections::BTreeMap::new();
+        for q in &self.quads {
+            for k in 0..4 {
+                let (a, b) = (q[k], q[(k + 1) % 4]);
+                *count.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+        let mut nodes: Vec<usize> = count.iter().filter(|(_, &c)| c == 1).flat_map(|(&(a, b), _)| [a, b]).collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        nodes
+    }
+
     /// Indices of the nodes for which `pred` holds.
     pub fn select(&self, pred: impl Fn(&Vector3<f64>) -> bool) -> Vec<usize> {
         (0..self.nodes.len()).filter(|&i| pred(&self.nodes[i])).collect()

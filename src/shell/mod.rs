@@ -13,9 +13,11 @@
 //! secant velocity of a rotation is a skew map of the mid-step positions (Cayley).
 
 pub mod blt;
+pub mod config;
 pub mod hencky;
 pub mod material;
 pub mod mesh;
+pub mod part;
 
 pub use material::Material;
 pub use mesh::Mesh;

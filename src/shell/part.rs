@@ -1,0 +1,187 @@
+//! A shell part in the step loop: history, summary, VTK frames, and the comparison with an
+//! analytic reference where the scene asks for one.
+
+use super::config::{Reference, ShellSpec};
+use super::{blt, hencky, Shell};
+use crate::error::{FieldError, Result};
+use crate::output::plot::{Legend, Mark, Plot, Series};
+use crate::output::vtk::{self, Cell, Field};
+use crate::output::Table;
+use crate::run::Part;
+use nalgebra::Vector3;
+use std::path::Path;
+
+pub struct ShellPart {
+    pub shell: Shell,
+    pub probe: Option<usize>,
+    pub reference: Option<Reference>,
+    step: usize,
+}
+
+impl ShellPart {
+    pub fn new(spec: &ShellSpec) -> std::result::Result<Self, FieldError> {
+        let shell = spec.build("shell")?;
+        let probe = spec.probe.map(|p| {
+            let p = Vector3::from(p);
+            (0..shell.x.len()).min_by(|&a, &b| (shell.x[a] - p).norm().total_cmp(&(shell.x[b] - p).norm())).unwrap_or(0)
+        });
+        Ok(Self { shell, probe, reference: spec.reference, step: 0 })
+    }
+
+    fn max_displacement(&self) -> f64 {
+        self.shell.displacement().iter().map(|u| u.norm()).fold(0.0, f64::max)
+    }
+
+    /// For a disc: (radius, deflection) of every node, sorted by radius, and Hencky's w₀.
+    fn hencky(&self) -> (Vec<(f64, f64)>, f64, hencky::Profile) {
+        let s = &self.shell;
+        let a = s.mesh.nodes.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let mut pts: Vec<(f64, f64)> =
+            (0..s.x.len()).map(|i| (s.mesh.nodes[i].norm(), s.x[i].z - s.mesh.nodes[i].z)).collect();
+        pts.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let m = &s.material;
+        let scale = a * (s.pressure.abs() * a / (m.young * s.thickness)).cbrt();
+        let profile = hencky::profile(m.poisson);
+        (pts, profile.k * scale * s.pressure.signum(), profile)
+    }
+}
+
+impl Part for ShellPart {
+    fn name(&self) -> &'static str {
+        "shell"
+    }
+
+    fn stable_dt(&self) -> f64 {
+        self.shell.stable_dt()
+    }
+
+    fn limit_name(&self) -> String {
+        "the shell's element estimate min L_s/c (L_s = area / longest side, c = sqrt(E / (rho (1 - nu^2))))".into()
+    }
+
+    fn step(&mut self, dt: f64, _time: f64, step: usize) -> Result<()> {
+        self.shell.step(dt);
+        self.step = step + 1;
+        self.shell.check_state(step)
+    }
+
+    fn history_columns(&self) -> Vec<String> {
+        let mut c: Vec<String> = [
+            "stable_dt [s]",
+            "kinetic_energy [J]",
+            "internal_energy [J]",
+            "hourglass_energy [J]",
+            "external_work [J]",
+            "damped_energy [J]",
+            "max_displacement [m]",
+        ]
+        .map(String::from)
+        .to_vec();
+        if self.probe.is_some() {
+            c.extend(["probe_ux [m]", "probe_uy [m]", "probe_uz [m]"].map(String::from));
+        }
+        c
+    }
+
+    fn history_row(&self, _t: f64) -> Vec<f64> {
+        // Energies at one time level (the start of the last step); see Shell::energy_n.
+        let e = if self.step == 0 { self.shell.energy } else { self.shell.energy_n };
+        let mut r = vec![
+            self.shell.stable_dt(),
+            e.kinetic,
+            e.internal,
+            e.hourglass,
+            e.external_work,
+            e.damped,
+            self.max_displacement(),
+        ];
+        if let Some(p) = self.probe {
+            let u = self.shell.x[p] - self.shell.mesh.nodes[p];
+            r.extend([u.x, u.y, u.z]);
+        }
+        r
+    }
+
+    fn summary(&self, _t: f64) -> (Vec<String>, Vec<f64>) {
+        let e = self.shell.energy_n;
+        let mut names: Vec<String> =
+            ["elements [-]", "stable_dt_final [s]", "max_displacement [m]", "hourglass_over_internal [-]"]
+                .map(String::from)
+                .to_vec();
+        let mut values = vec![
+            self.shell.mesh.quads.len() as f64,
+            self.shell.stable_dt(),
+            self.max_displacement(),
+            if e.internal > 0.0 { e.hourglass / e.internal } else { 0.0 },
+        ];
+        if let Some(p) = self.probe {
+            let u = self.shell.x[p] - self.shell.mesh.nodes[p];
+            names.extend(["probe_ux [m]", "probe_uy [m]", "probe_uz [m]"].map(String::from));
+            values.extend([u.x, u.y, u.z]);
+        }
+        if self.reference == Some(Reference::Hencky) {
+            let (pts, w0, profile) = self.hencky();
+            names.extend(
+                ["centre_deflection [m]", "hencky_deflection [m]", "hencky_error_relative [-]", "hencky_constant [-]"]
+                    .map(String::from),
+            );
+            values.extend([pts[0].1, w0, pts[0].1 / w0 - 1.0, profile.k]);
+        }
+        (names, values)
+    }
+
+    fn write_frame(&self, dir: &Path, k: usize) -> Result<()> {
+        let s = &self.shell;
+        let np = s.points;
+        let mut membrane = Vec::with_capacity(3 * s.mesh.quads.len());
+        let mut normal = Vec::with_capacity(s.mesh.quads.len());
+        for e in 0..s.mesh.quads.len() {
+            let (n, _, _) = blt::resultants(&s.stress[e * np..(e + 1) * np], s.thickness);
+            membrane.extend(n.map(|x| x / s.thickness));
+            let f = blt::Frame::new(&s.mesh.quads[e].map(|i| s.x[i]));
+            normal.push([f.r[(2, 0)], f.r[(2, 1)], f.r[(2, 2)]]);
+        }
+        let pts: Vec<[f64; 3]> = s.x.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let disp: Vec<[f64; 3]> = s.displacement().iter().map(|u| [u.x, u.y, u.z]).collect();
+        let vel: Vec<[f64; 3]> = s.v.iter().map(|u| [u.x, u.y, u.z]).collect();
+        let cells: Vec<Vec<usize>> = s.mesh.quads.iter().map(|q| q.to_vec()).collect();
+        vtk::write_unstructured(
+            &vtk::series_path(dir, "shell", k),
+            &format!("porous-fsi shell, t = {:e} s", s.time),
+            &pts,
+            Cell::Quad,
+            &cells,
+            &[Field::vector("displacement", &disp), Field::vector("velocity", &vel)],
+            &[
+                Field { name: "membrane_stress_local".into(), components: 3, values: membrane },
+                Field::vector("normal", &normal),
+            ],
+        )
+    }
+
+    fn finish(&self, dir: &Path) -> Result<()> {
+        if self.reference != Some(Reference::Hencky) {
+            return Ok(());
+        }
+        let (pts, w0, profile) = self.hencky();
+        let a = pts.last().map_or(1.0, |p| p.0);
+        let w_ref = |r: f64| {
+            // Hencky's profile is tabulated on r/a in [~0, 1]; interpolate linearly.
+            let x = (r / a).clamp(profile.r[0], 1.0);
+            let i = profile.r.partition_point(|&q| q < x).clamp(1, profile.r.len() - 1);
+            let t = (x - profile.r[i - 1]) / (profile.r[i] - profile.r[i - 1]);
+            (profile.w[i - 1] + t * (profile.w[i] - profile.w[i - 1])) * w0 / profile.k
+        };
+        let mut table = Table::new(["radius [m]", "deflection [m]", "hencky_deflection [m]"]);
+        for &(r, w) in &pts {
+            table.push(vec![r, w, w_ref(r)]);
+        }
+        table.write(&dir.join("profile.csv"))?;
+        let curve: Vec<(f64, f64)> = (0..=200).map(|k| a * k as f64 / 200.0).map(|r| (r, 1e3 * w_ref(r))).collect();
+        Plot::new("Clamped membrane under pressure: BLT shell against Hencky", "radius [m]", "deflection [mm]")
+            .with(Series::new(format!("Hencky (w0 = {:.3} mm, K = {:.4})", 1e3 * w0, profile.k), curve, Mark::Line))
+            .with(Series::new("BLT shell nodes", pts.iter().map(|&(r, w)| (r, 1e3 * w)).collect(), Mark::Points))
+            .legend(Legend::LowerLeft)
+            .write_png(&dir.join("profile.png"))
+    }
+}
