@@ -183,3 +183,51 @@ fn rigid_translation_adds_no_strain() {
     assert!(s.stress.iter().all(|st| st.iter().all(|x| x.abs() <= bound)), "{:?}", s.stress[0]);
     assert!(s.energy.internal.abs() <= 1e-20, "{}", s.energy.internal);
 }
+
+/// The fabric option (closures C11): a compressed patch carries no stress; a stretched one the
+/// elastic stress; in a tension–compression state only the tensile principal stress survives,
+/// along its own direction.
+#[test]
+fn fabric_carries_no_compression() {
+    let fabric = Material { no_compression: true, ..material() };
+    let run = |eps: Matrix3<f64>| {
+        let mut s = Shell::new(Mesh::patch(), fabric, 0.001, 1, 0.05);
+        impose(&mut s, 1.0, |x| eps * x, |_| Vector3::zeros());
+        global_stress(&s, 4, 0)
+    };
+    let compressed = run(Matrix3::new(-1e-10, 0.0, 0.0, 0.0, -2e-10, 0.0, 0.0, 0.0, 0.0));
+    assert_eq!(compressed.norm(), 0.0, "{compressed}");
+    let stretched = run(Matrix3::new(2e-10, 0.0, 0.0, 0.0, 1e-10, 0.0, 0.0, 0.0, 0.0));
+    let c = material().plane_modulus();
+    let expect = Matrix2::new(c * (2e-10 + 0.25e-10), 0.0, 0.0, c * (1e-10 + 0.5e-10));
+    // Round-off plus the O(ε) turn of the frame, as in the membrane patch test.
+    assert!((stretched - expect).norm() <= 1e-9 * expect.norm(), "{stretched} vs {expect}");
+    let mixed = run(Matrix3::new(2e-10, 0.0, 0.0, 0.0, -2e-10, 0.0, 0.0, 0.0, 0.0));
+    let eig = mixed.symmetric_eigen().eigenvalues;
+    let (lo, hi) = (eig.min(), eig.max());
+    assert!(lo.abs() <= 1e-9 * hi && hi > 0.0, "principal stresses {lo}, {hi}");
+    // The tensile direction is x: all the remaining stress is σxx.
+    assert!(mixed[(0, 1)].abs() <= 1e-9 * hi && mixed[(1, 1)].abs() <= 1e-9 * hi, "{mixed}");
+}
+
+/// A prescribed velocity on held nodes (Eq 16 as a motion): an edge pulled at constant speed moves
+/// by exactly speed × time.
+#[test]
+fn prescribed_edge_velocity() {
+    let mut s = Shell::new(Mesh::rectangle(1.0, 0.2, 4, 1), material(), 0.001, 1, 0.05);
+    for i in s.mesh.select(|x| x.x < 1e-12) {
+        s.fixity[i] = porous_fsi::shell::PINNED;
+    }
+    for i in s.mesh.select(|x| (x.x - 1.0).abs() < 1e-12) {
+        s.fixity[i] = porous_fsi::shell::PINNED;
+        s.prescribed_velocity[i] = Vector3::new(1e-3, 0.0, 0.0);
+    }
+    let dt = 0.5 * s.stable_dt();
+    for _ in 0..100 {
+        s.step(dt);
+    }
+    let moved = s.x[4].x - s.mesh.nodes[4].x;
+    // Round-off of 100 additions to a coordinate near 1 m: 100 ulp(1).
+    assert!((moved - 1e-3 * 100.0 * dt).abs() <= 100.0 * f64::EPSILON, "{moved} vs {}", 1e-3 * 100.0 * dt);
+    assert!(s.stress[0][0] > 0.0, "the strip is stretched");
+}

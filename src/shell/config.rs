@@ -90,6 +90,9 @@ pub struct FixSpec {
     pub nodes: Selection,
     /// `"clamped"` (all six), `"pinned"` (translations), `"z"` (the z translation only).
     pub dofs: Dofs,
+    /// Velocity [m/s] imposed on the held translations (a prescribed motion). Default: held still.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 3]>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -155,6 +158,9 @@ impl ShellSpec {
         };
         for (k, f) in self.fix.iter().enumerate() {
             sel(errs, format!("{path}.fix[{k}]"), &f.nodes);
+            for (j, c) in f.velocity.iter().flatten().enumerate() {
+                check::finite(errs, &format!("{path}.fix[{k}].velocity[{j}]"), *c);
+            }
         }
         for (k, f) in self.force.iter().enumerate() {
             sel(errs, format!("{path}.force[{k}]"), &f.nodes);
@@ -208,9 +214,15 @@ impl ShellSpec {
                 Dofs::Pinned => PINNED,
                 Dofs::Z => [false, false, true, false, false, false],
             };
+            let v = Vector3::from(f.velocity.unwrap_or([0.0; 3]));
             for n in nodes {
                 for d in 0..6 {
                     s.fixity[n][d] |= fix[d];
+                }
+                for d in 0..3 {
+                    if fix[d] {
+                        s.prescribed_velocity[n][d] = v[d];
+                    }
                 }
             }
         }

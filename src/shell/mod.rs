@@ -70,6 +70,9 @@ pub struct Shell {
     pub mass: Vec<f64>,
     pub inertia: Vec<f64>,
     pub fixity: Vec<Fixity>,
+    /// Velocity [m/s] imposed on the held translational dofs (zero: held in place), Eq 16's D(t)
+    /// as a constant rate.
+    pub prescribed_velocity: Vec<Vector3<f64>>,
     /// Constant external nodal forces [N] (global axes).
     pub nodal_force: Vec<Vector3<f64>>,
     /// Uniform pressure [Pa] on every element, along the current element normal ê3 (follower).
@@ -119,6 +122,7 @@ impl Shell {
             mass,
             inertia,
             fixity: vec![[false; 6]; nn],
+            prescribed_velocity: vec![Vector3::zeros(); nn],
             nodal_force: vec![Vector3::zeros(); nn],
             pressure: 0.0,
             force_buffer: vec![Vector3::zeros(); nn],
@@ -222,7 +226,7 @@ impl Shell {
         let fx = self.fixity[n];
         for k in 0..3 {
             if fx[k] {
-                self.v[n][k] = 0.0;
+                self.v[n][k] = self.prescribed_velocity[n][k];
             }
             if fx[k + 3] {
                 self.w[n][k] = 0.0;
