@@ -1,7 +1,8 @@
 //! The fabric: Belytschko–Lin–Tsay shells (Eq 13–17) advanced by explicit central differences.
 //!
 //! State and time levels: positions `x` at tⁿ, velocities `v` and angular velocities `w` at
-//! tⁿ⁻½ (after [`Shell::step`], at tⁿ⁺½), stresses at tⁿ. One step:
+//! tⁿ⁻½ (after [`Shell::step`], at tⁿ⁺½), stresses at tⁿ. Initial velocities count as those of
+//! t = −½Δt. One step:
 //! 1. internal forces from the stresses at xⁿ (element frames at xⁿ), external loads at xⁿ;
 //! 2. vⁿ⁺½ = vⁿ⁻½ + Δt M⁻¹(f_ext − f_int) (with optional mass-proportional damping), then the
 //!    velocity constraints (Eq 16);
@@ -93,7 +94,6 @@ pub struct Shell {
     pub time: f64,
     f_int: Vec<Vector3<f64>>,
     m_int: Vec<Vector3<f64>>,
-    started: bool,
 }
 
 impl Shell {
@@ -134,7 +134,6 @@ impl Shell {
             time: 0.0,
             f_int: vec![Vector3::zeros(); nn],
             m_int: vec![Vector3::zeros(); nn],
-            started: false,
             mesh,
             material,
             thickness,
@@ -195,8 +194,10 @@ impl Shell {
     pub fn step(&mut self, dt: f64) {
         self.internal_forces();
         let f_ext = self.external_forces();
-        // The first step starts from velocities at t = 0 and goes half a step to t = ½Δt.
-        let h = if self.started { dt } else { 0.5 * dt };
+        // The initial velocities are taken as those of t = −½Δt, as the fluid's are, so that both
+        // sides of a coupling apply every impulse over the same Δt (momentum is then exchanged
+        // exactly from the first step on).
+        let h = dt;
         let damp = 0.5 * self.damping * h;
         let (mut damped, mut kinetic, mut work) = (0.0, 0.0, 0.0);
         for n in 0..self.x.len() {
@@ -213,12 +214,11 @@ impl Shell {
             work += dt * f_ext[n].dot(&self.v[n]);
         }
         // The snapshot at tⁿ: work and damping counted to tⁿ (the previous steps), the kinetic
-        // energy of the mean velocity (on the first step, the initial velocity itself).
+        // energy of the mean velocity.
         self.energy_n = Energies { kinetic, ..self.energy };
         self.energy.external_work += work;
         self.energy.damped += damped;
         self.force_buffer.iter_mut().for_each(|f| *f = Vector3::zeros());
-        self.started = true;
         self.advance(dt);
     }
 

@@ -1,0 +1,226 @@
+//! The coupling of Eq 18–21 on its own, against a stand-in fluid: one hexahedral element
+//! [−1, 1]³ whose 8 nodes are free point masses (no fluid forces between them). What holds here
+//! holds for any fluid: the forces sum to zero, the shape functions split them exactly, the
+//! activation rule, and the drag's decay and stability against the closed form.
+
+use nalgebra::Vector3;
+use porous_fsi::coupling::{Coupling, Law, Medium, Sides};
+use porous_fsi::porous::{Ergun, PorousLayer};
+use porous_fsi::scene::DragUpdate;
+use porous_fsi::shell::{Material, Mesh, Shell};
+use proptest::prelude::*;
+
+/// VTK hexahedron order: (−,−,−), (+,−,−), (+,+,−), (−,+,−), then the same at z = +1.
+const SIGNS: [[f64; 3]; 8] = [
+    [-1.0, -1.0, -1.0],
+    [1.0, -1.0, -1.0],
+    [1.0, 1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [1.0, -1.0, 1.0],
+    [1.0, 1.0, 1.0],
+    [-1.0, 1.0, 1.0],
+];
+
+struct Block {
+    v: [Vector3<f64>; 8],
+    m: [f64; 8],
+    f: [Vector3<f64>; 8],
+}
+
+impl Block {
+    fn new(mass: f64, v: Vector3<f64>) -> Self {
+        Block { v: [v; 8], m: [mass; 8], f: [Vector3::zeros(); 8] }
+    }
+
+    /// The block's own explicit step: v += Δt F / m, forces cleared.
+    fn step(&mut self, dt: f64) {
+        for i in 0..8 {
+            self.v[i] += self.f[i] * (dt / self.m[i]);
+            self.f[i] = Vector3::zeros();
+        }
+    }
+
+    fn momentum(&self) -> Vector3<f64> {
+        (0..8).map(|i| self.v[i] * self.m[i]).sum()
+    }
+}
+
+impl Medium for Block {
+    fn master(&self, x: &Vector3<f64>) -> Option<([usize; 8], [f64; 8])> {
+        if x.iter().any(|c| c.abs() > 1.0) {
+            return None;
+        }
+        let w = SIGNS.map(|s| (1.0 + s[0] * x.x) * (1.0 + s[1] * x.y) * (1.0 + s[2] * x.z) / 8.0);
+        Some(([0, 1, 2, 3, 4, 5, 6, 7], w))
+    }
+    fn velocity(&self, node: usize) -> Vector3<f64> {
+        self.v[node]
+    }
+    fn mass(&self, node: usize) -> f64 {
+        self.m[node]
+    }
+    fn add_force(&mut self, node: usize, f: Vector3<f64>) {
+        self.f[node] += f;
+    }
+}
+
+const A: f64 = 1599174.0;
+const B: f64 = 480514.0;
+const E: f64 = 1.016e-4;
+
+fn layer() -> PorousLayer {
+    PorousLayer::new(Ergun::new(A, B).unwrap(), E).unwrap()
+}
+
+/// A 0.4 × 0.4 m patch of the paper's fabric in the plane z = z0, 2 × 2 elements, normal +z.
+fn patch(z0: f64) -> Shell {
+    let mat = Material { young: 0.4309e9, poisson: 0.3, density: 533.77, no_compression: false };
+    let mut mesh = Mesh::rectangle(0.4, 0.4, 2, 2);
+    for p in mesh.nodes.iter_mut() {
+        *p += Vector3::new(-0.2, -0.2, z0);
+    }
+    Shell::new(mesh, mat, E, 1, 0.05)
+}
+
+fn momentum(s: &Shell, b: &Block) -> Vector3<f64> {
+    (0..s.x.len()).map(|i| s.v[i] * s.mass[i]).sum::<Vector3<f64>>() + b.momentum()
+}
+
+proptest! {
+    /// Eq 20–21: for any place of the patch in the element and any velocities, the forces on the
+    /// 8 fluid nodes add up to the opposite of the forces on the structure (Σ Nᵢ = 1), explicit
+    /// and implicit.
+    #[test]
+    fn forces_sum_to_zero(z0 in -0.9f64..0.9, vs in -50.0f64..50.0, vf in -50.0f64..50.0, implicit in any::<bool>()) {
+        let mut s = patch(z0);
+        for v in s.v.iter_mut() { *v = Vector3::new(0.1 * vs, 0.0, vs); }
+        let mut b = Block::new(2.0, Vector3::new(0.0, 0.3 * vf, vf));
+        let update = if implicit { DragUpdate::Implicit } else { DragUpdate::Explicit };
+        let mut c = Coupling::new(layer(), update, Sides::Two, Law::Porous, s.x.len());
+        c.apply(1e-5, &mut s, &mut b);
+        let on_fluid: Vector3<f64> = b.f.iter().sum();
+        let on_structure: Vector3<f64> = s.force_buffer.iter().sum();
+        let scale = on_fluid.norm().max(1e-300);
+        // Round-off of sums of 9 × 8 products.
+        prop_assert!((on_fluid + on_structure).norm() <= 1e-12 * scale, "{on_fluid} vs {on_structure}");
+        prop_assert!((on_fluid - c.force_on_fluid).norm() <= 1e-12 * scale);
+    }
+}
+
+/// Total momentum of patch + block over many coupled steps: constant to round-off, with the
+/// explicit and the implicit drag.
+#[test]
+fn coupled_momentum_is_conserved() {
+    for update in [DragUpdate::Explicit, DragUpdate::Implicit] {
+        let mut s = patch(0.1);
+        for v in s.v.iter_mut() {
+            *v = Vector3::new(0.5, 0.0, 3.0);
+        }
+        let mut b = Block::new(0.05, Vector3::new(0.0, 0.0, -1.0));
+        let mut c = Coupling::new(layer(), update, Sides::Two, Law::Porous, s.x.len());
+        let p0 = momentum(&s, &b);
+        let dt = 0.5 * c.stable_dt(&s, &b).min(s.stable_dt());
+        for _ in 0..2000 {
+            c.apply(dt, &mut s, &mut b);
+            s.step(dt);
+            b.step(dt);
+        }
+        let p1 = momentum(&s, &b);
+        eprintln!("{update:?}: momentum {p0:?} -> {p1:?}");
+        // Round-off over 2000 steps.
+        assert!((p1 - p0).norm() <= 1e-12 * p0.norm() * 2000.0_f64.sqrt(), "{update:?}: {p0} -> {p1}");
+    }
+}
+
+/// The paper's activation rule: with a one-sided coupling the force acts once the fluid has
+/// crossed the fabric along +n (n·d < 0) and not for flow the other way; two-sided acts on both.
+#[test]
+fn one_sided_activation() {
+    for (vf, sides, active) in [(2.0, Sides::One, true), (-2.0, Sides::One, false), (-2.0, Sides::Two, true)] {
+        let mut s = patch(0.0);
+        let mut b = Block::new(1e6, Vector3::new(0.0, 0.0, vf));
+        let mut c = Coupling::new(layer(), DragUpdate::Explicit, sides, Law::Porous, s.x.len());
+        c.apply(1e-5, &mut s, &mut b);
+        assert_eq!(c.active.iter().all(|&a| a), active, "fluid at {vf} m/s, {sides:?}");
+        assert_eq!(c.force_on_fluid.norm() > 0.0, active);
+    }
+}
+
+/// A patch moving at 2.7 m/s through a fluid block a million times heavier: every node decays as
+/// m dv/dt = −A e (a v + b v|v|), the free sheet's closed form, within the first-order error of
+/// the update (1 % at Δt = (m/k)/12, from tests/sheet_decay.rs), and the limit is 2m/k.
+#[test]
+fn decay_through_a_heavy_fluid_matches_the_closed_form() {
+    let sheet = porous_fsi::sheet::Sheet::new(
+        &porous_fsi::scene::SheetSpec {
+            area: 1.0,
+            density: 533.77,
+            initial_velocity: 2.7,
+            drag_update: DragUpdate::Explicit,
+        },
+        layer(),
+    );
+    let mut s = patch(0.0);
+    for v in s.v.iter_mut() {
+        *v = Vector3::new(0.0, 0.0, 2.7);
+    }
+    let mut b = Block::new(1e6, Vector3::zeros());
+    let mut c = Coupling::new(layer(), DragUpdate::Explicit, Sides::Two, Law::Porous, s.x.len());
+    let limit = c.stable_dt(&s, &b);
+    // m_r → m as the fluid gets heavy: the limit is the sheet's 2ρ_s/(a + 2b|v|).
+    assert!((limit / sheet.explicit_limit(2.7) - 1.0).abs() < 1e-5, "{limit} vs {}", sheet.explicit_limit(2.7));
+    let dt = 1e-5;
+    let mut worst = 0.0_f64;
+    for k in 0..100 {
+        c.apply(dt, &mut s, &mut b);
+        s.step(dt);
+        b.step(dt);
+        let t = (k + 1) as f64 * dt;
+        for v in &s.v {
+            worst = worst.max((v.z - sheet.exact_velocity(t)).abs() / 2.7);
+        }
+    }
+    eprintln!("coupled patch against the closed form: largest error {worst:.3e} of v0");
+    // First-order error of the explicit drag at this Δt (1.03 % in tests/sheet_decay.rs).
+    assert!(worst < 0.0125, "{worst}");
+}
+
+/// Stability at the limit: explicit drag at 0.9× the predicted limit stays bounded, at 1.5× it
+/// grows (the paper's crash); the implicit drag at 10× stays bounded and never reverses the flow.
+#[test]
+fn drag_stability_on_both_sides_of_the_limit() {
+    let run = |update: DragUpdate, factor: f64| {
+        // A soft fabric, so that the shell's own limit (L/c) stays far above 10x the drag's.
+        let mut s = patch(0.0);
+        s.material.young = 1e3;
+        for v in s.v.iter_mut() {
+            *v = Vector3::new(0.0, 0.0, 2.7);
+        }
+        let mut b = Block::new(1e6, Vector3::zeros());
+        let mut c = Coupling::new(layer(), update, Sides::Two, Law::Porous, s.x.len());
+        let explicit = Coupling::new(layer(), DragUpdate::Explicit, Sides::Two, Law::Porous, s.x.len());
+        let dt = factor * explicit.stable_dt(&s, &b);
+        let mut worst = 0.0_f64;
+        let mut reversed = false;
+        for _ in 0..50 {
+            c.apply(dt, &mut s, &mut b);
+            s.step(dt);
+            b.step(dt);
+            for v in &s.v {
+                worst = worst.max(v.z.abs());
+                reversed |= v.z < 0.0;
+            }
+        }
+        (worst, reversed)
+    };
+    let (below, _) = run(DragUpdate::Explicit, 0.9);
+    let (above, _) = run(DragUpdate::Explicit, 1.5);
+    let (implicit, reversed) = run(DragUpdate::Implicit, 10.0);
+    eprintln!(
+        "largest |v| over 50 steps: explicit 0.9x {below:.3e}, 1.5x {above:.3e}, implicit 10x {implicit:.3e} m/s"
+    );
+    assert!(below <= 2.7, "{below}");
+    assert!(above > 27.0 || above.is_nan(), "grows past 10 v0: {above}");
+    assert!(implicit <= 2.7 && !reversed, "{implicit}");
+}
