@@ -1,11 +1,19 @@
 //! Running a scene: build the parts it declares, check the time step, step them together to the
 //! end, and collect the history and summary tables.
 //!
-//! Each part (the 0-D sheet, a shell; the fluid and the coupling in later issues) offers the same
-//! few things to the loop through [`Part`]: its stable step, one step, a history row, a summary.
-//! The loop takes one Δt for all parts: the scene's fixed one, or `safety` × the smallest limit.
+//! The [`Model`] holds the parts a scene declares and nothing else: the 0-D sheet, a shell, the
+//! fluid, and the coupling between the shell and the fluid. Each part offers the loop the same
+//! few things through [`Part`]: its stable step, one step, a history row, a summary. One Δt for
+//! all: the scene's fixed one, or `safety` × the smallest limit (the coupling's included).
+//!
+//! A step ([`Model::step`]), after DESIGN.md's sketch: the coupling forces from the latest
+//! velocities go into the shell's force buffer and the fluid's nodal forces (Eq 18–21); then the
+//! shell (forces, velocities, constraints, stresses, positions) and the fluid (Lagrangian phase
+//! and advection) each take their step with them.
 
+use crate::coupling::part::CouplingPart;
 use crate::error::{Error, FieldError, LocatedFieldError, Result};
+use crate::fluid::part::FluidPart;
 use crate::output::Table;
 use crate::scene::Scene;
 use crate::sheet::Sheet;
@@ -15,7 +23,7 @@ use std::path::Path;
 
 /// What the step loop needs of a part of the model.
 pub trait Part {
-    /// What the part is: `"sheet"`, `"shell"` (later `"fluid"`, `"coupling"`).
+    /// What the part is: `"sheet"`, `"shell"`, `"fluid"`.
     fn name(&self) -> &'static str;
     /// The largest stable step now [s] (∞ when there is none).
     fn stable_dt(&self) -> f64;
@@ -42,6 +50,126 @@ pub trait Part {
     }
 }
 
+/// The parts a scene declares, and only those.
+pub struct Model {
+    pub sheet: Option<Sheet>,
+    pub shell: Option<ShellPart>,
+    pub fluid: Option<FluidPart>,
+    pub coupling: Option<CouplingPart>,
+}
+
+impl Model {
+    /// Builds what a validated scene declares.
+    pub fn build(scene: &Scene) -> std::result::Result<Model, FieldError> {
+        let layer = || {
+            scene.porous.as_ref().map(|p| p.layer()).transpose().map_err(|e| match e {
+                Error::Domain(f) => f,
+                other => FieldError::new("porous", other, "a valid porous law"),
+            })
+        };
+        let sheet = match (&scene.sheet, layer()?) {
+            (Some(s), Some(l)) => Some(Sheet::new(s, l)),
+            _ => None,
+        };
+        let shell = scene.shell.as_ref().map(ShellPart::new).transpose()?;
+        let fluid = scene.fluid.as_ref().map(|f| FluidPart::new(f, scene.compare.riemann.as_ref())).transpose()?;
+        let coupling = match (&scene.coupling, &shell, layer()?) {
+            (Some(c), Some(s), Some(l)) => Some(CouplingPart::new(c, l, &s.shell)?),
+            _ => None,
+        };
+        Ok(Model { sheet, shell, fluid, coupling })
+    }
+
+    /// The parts, in a fixed order: sheet, shell, fluid.
+    pub fn parts(&self) -> Vec<&dyn Part> {
+        let mut v: Vec<&dyn Part> = Vec::new();
+        if let Some(p) = &self.sheet {
+            v.push(p);
+        }
+        if let Some(p) = &self.shell {
+            v.push(p);
+        }
+        if let Some(p) = &self.fluid {
+            v.push(p);
+        }
+        v
+    }
+
+    fn parts_mut(&mut self) -> Vec<&mut dyn Part> {
+        let mut v: Vec<&mut dyn Part> = Vec::new();
+        if let Some(p) = &mut self.sheet {
+            v.push(p);
+        }
+        if let Some(p) = &mut self.shell {
+            v.push(p);
+        }
+        if let Some(p) = &mut self.fluid {
+            v.push(p);
+        }
+        v
+    }
+
+    /// The coupling's explicit drag limit (∞ without a coupling or with the implicit drag).
+    pub fn coupling_dt(&self) -> f64 {
+        match (&self.coupling, &self.shell, &self.fluid) {
+            (Some(c), Some(s), Some(f)) => c.stable_dt(&s.shell, &f.fluid),
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// Every limit with its name, for the fixed-Δt check.
+    fn limits(&self) -> Vec<(f64, String)> {
+        let mut l: Vec<(f64, String)> = self.parts().iter().map(|p| (p.stable_dt(), p.limit_name())).collect();
+        l.push((
+            self.coupling_dt(),
+            "the coupling's explicit Ergun drag limit min 2 m_r / k (k = A e (a + 2b|w|)); or coupling.drag_update = \"implicit\"".into(),
+        ));
+        l
+    }
+
+    /// The automatic step: `safety` × the smallest limit.
+    pub fn auto_dt(&self, safety: f64) -> f64 {
+        let parts = self.parts().iter().map(|p| p.auto_dt(safety)).fold(f64::INFINITY, f64::min);
+        parts.min(safety * self.coupling_dt())
+    }
+
+    /// One step of the whole model (see the module doc for the order).
+    pub fn step(&mut self, dt: f64, time: f64, step: usize) -> Result<()> {
+        if let (Some(c), Some(s), Some(f)) = (&mut self.coupling, &mut self.shell, &mut self.fluid) {
+            c.coupling.apply(dt, &mut s.shell, &mut f.fluid);
+            if let Some(diagnosis) = c.coupling.diagnose(dt) {
+                return Err(Error::Unstable { time, step, diagnosis });
+            }
+        }
+        for p in self.parts_mut() {
+            p.step(dt, time, step)?;
+        }
+        Ok(())
+    }
+
+    fn history_columns(&self) -> Vec<String> {
+        let mut c = vec!["time [s]".to_string(), "dt [s]".to_string()];
+        for p in self.parts() {
+            c.extend(p.history_columns());
+        }
+        if let Some(cp) = &self.coupling {
+            c.extend(cp.history_columns());
+        }
+        c
+    }
+
+    fn history_row(&mut self, t: f64, dt: f64) -> Vec<f64> {
+        let mut row = vec![t, dt];
+        for p in self.parts() {
+            row.extend(p.history_row(t));
+        }
+        if let (Some(c), Some(s), Some(f)) = (&mut self.coupling, &self.shell, &self.fluid) {
+            row.extend(c.history_row(t, &s.shell, &f.fluid));
+        }
+        row
+    }
+}
+
 /// What a run produced. `failure` is set when the run stopped early (instability); the tables then
 /// hold everything up to the last good step.
 #[derive(Debug)]
@@ -51,42 +179,22 @@ pub struct RunOutput {
     pub failure: Option<Error>,
 }
 
-/// The parts a validated scene declares, and only those.
-pub fn build(scene: &Scene) -> std::result::Result<Vec<Box<dyn Part>>, FieldError> {
-    let mut parts: Vec<Box<dyn Part>> = Vec::new();
-    if let (Some(sheet), Some(porous)) = (&scene.sheet, &scene.porous) {
-        let layer = porous.layer().map_err(|e| match e {
-            Error::Domain(f) => f,
-            other => FieldError::new("porous", other, "a valid porous law"),
-        })?;
-        parts.push(Box::new(Sheet::new(sheet, layer)));
-    }
-    if let Some(shell) = &scene.shell {
-        parts.push(Box::new(ShellPart::new(shell)?));
-    }
-    Ok(parts)
-}
-
 /// Errors in the scene that only show once its parts are built: a selection that holds no node,
 /// a fixed Δt above a stable limit, too many steps.
 pub fn check_time_step(scene: &Scene) -> Vec<FieldError> {
-    let parts = match build(scene) {
-        Ok(p) => p,
+    let model = match Model::build(scene) {
+        Ok(m) => m,
         Err(e) => return vec![e],
     };
     let mut errs = Vec::new();
     let run = &scene.run;
     if let Some(dt) = run.dt {
-        for p in &parts {
-            let limit = p.stable_dt();
+        for (limit, name) in model.limits() {
             if dt > limit && !run.allow_unstable_dt {
                 errs.push(FieldError::new(
                     "run.dt",
                     format!("{dt:e} s"),
-                    format!(
-                        "<= {limit:.4e} s, {}; or run.allow_unstable_dt = true to study the instability",
-                        p.limit_name()
-                    ),
+                    format!("<= {limit:.4e} s, {name}; or run.allow_unstable_dt = true to study the instability"),
                 ));
             }
         }
@@ -113,7 +221,7 @@ pub fn run(scene: &Scene, out: Option<&Path>, progress: bool) -> Result<RunOutpu
     if !errs.is_empty() {
         return Err(scene_error(errs));
     }
-    let mut parts = build(scene).map_err(|e| scene_error(vec![e]))?;
+    let mut model = Model::build(scene).map_err(|e| scene_error(vec![e]))?;
     let run = &scene.run;
     let vtk_dir = match (out, scene.output.vtk_every) {
         (Some(dir), n) if n > 0 => {
@@ -124,34 +232,24 @@ pub fn run(scene: &Scene, out: Option<&Path>, progress: bool) -> Result<RunOutpu
         _ => None,
     };
     let mut frames = 0;
-    let mut write_frames = |parts: &[Box<dyn Part>]| -> Result<()> {
+    let mut write_frames = |model: &Model| -> Result<()> {
         if let Some(d) = &vtk_dir {
-            for p in parts {
+            for p in model.parts() {
                 p.write_frame(d, frames)?;
             }
             frames += 1;
         }
         Ok(())
     };
-    let mut columns = vec!["time [s]".to_string(), "dt [s]".to_string()];
-    for p in &parts {
-        columns.extend(p.history_columns());
-    }
-    let mut history = Table::new(columns);
-    let record = |h: &mut Table, parts: &[Box<dyn Part>], t: f64, dt: f64| {
-        let mut row = vec![t, dt];
-        for p in parts {
-            row.extend(p.history_row(t));
-        }
-        h.push(row);
-    };
-    record(&mut history, &parts, 0.0, 0.0);
-    write_frames(&parts)?;
+    let mut history = Table::new(model.history_columns());
+    let row = model.history_row(0.0, 0.0);
+    history.push(row);
+    write_frames(&model)?;
     let bar = progress_bar(progress);
     let (mut t, mut step) = (0.0_f64, 0_usize);
     let (mut dt_min, mut dt_max) = (f64::INFINITY, 0.0_f64);
     let mut failure = None;
-    'time: while t < run.end_time * (1.0 - 1e-14) {
+    while t < run.end_time * (1.0 - 1e-14) {
         if step as u64 >= run.max_steps {
             failure = Some(scene_error(vec![FieldError::new(
                 "run.max_steps",
@@ -160,40 +258,45 @@ pub fn run(scene: &Scene, out: Option<&Path>, progress: bool) -> Result<RunOutpu
             )]));
             break;
         }
-        let wanted =
-            run.dt.unwrap_or_else(|| parts.iter().map(|p| p.auto_dt(run.safety)).fold(f64::INFINITY, f64::min));
-        let dt = step_length(wanted, run.end_time - t);
-        for p in parts.iter_mut() {
-            if let Err(e) = p.step(dt, t, step) {
-                failure = Some(e);
-                break 'time;
-            }
+        let dt = step_length(run.dt.unwrap_or_else(|| model.auto_dt(run.safety)), run.end_time - t);
+        if let Err(e) = model.step(dt, t, step) {
+            failure = Some(e);
+            break;
         }
         t = if run.end_time - t - dt < 1e-9 * dt { run.end_time } else { t + dt };
         step += 1;
         (dt_min, dt_max) = (dt_min.min(dt), dt_max.max(dt));
         let last = t >= run.end_time;
         if step as u64 % run.history_every == 0 || last {
-            record(&mut history, &parts, t, dt);
+            let row = model.history_row(t, dt);
+            history.push(row);
         }
         if vtk_dir.is_some() && (step as u64 % scene.output.vtk_every == 0 || last) {
-            write_frames(&parts)?;
+            write_frames(&model)?;
         }
         bar.set_position((1000.0 * t / run.end_time).round() as u64);
     }
     bar.finish_and_clear();
     let mut names = vec!["end_time [s]".to_string(), "steps [-]".into(), "dt_min [s]".into(), "dt_max [s]".into()];
     let mut values = vec![t, step as f64, dt_min, dt_max];
-    for p in &parts {
+    for p in model.parts() {
         let (n, v) = p.summary(t);
+        names.extend(n);
+        values.extend(v);
+    }
+    if let Some(c) = &model.coupling {
+        let (n, v) = c.summary();
         names.extend(n);
         values.extend(v);
     }
     let mut summary = Table::new(names);
     summary.push(values);
     if let Some(dir) = out {
-        for p in &parts {
+        for p in model.parts() {
             p.finish(dir)?;
+        }
+        if let Some(c) = &model.coupling {
+            c.finish(dir)?;
         }
     }
     Ok(RunOutput { summary, history, failure })

@@ -103,3 +103,26 @@ fn golden_membrane_agrees_with_hencky() {
     let w0 = 0.6535 * a * (q * a / (e * t)).cbrt();
     assert!((w / w0 - 1.0).abs() < 0.01, "{w} vs {w0}");
 }
+
+/// The golden Sod tube against the exact Riemann solution, whose star state is first checked
+/// against Toro's published values (Table 4.2, test 1: p* = 0.30313, u* = 0.92745,
+/// ρ*_L = 0.42632, ρ*_R = 0.26557): an L1 density error below 5e-3 at 200 cells.
+#[test]
+fn golden_sod_agrees_with_the_exact_solution() {
+    use porous_fsi::fluid::exact::{Primitive, RiemannSolution};
+    let ex =
+        RiemannSolution::solve(Primitive { rho: 1.0, u: 0.0, p: 1.0 }, Primitive { rho: 0.125, u: 0.0, p: 0.1 }, 1.4)
+            .unwrap();
+    // Toro prints five digits.
+    for (ours, toro) in
+        [(ex.p_star, 0.30313), (ex.u_star, 0.92745), (ex.rho_star_left, 0.42632), (ex.rho_star_right, 0.26557)]
+    {
+        assert!((ours - toro).abs() < 1e-5, "{ours} vs Toro's {toro}");
+    }
+    let mut r = csv::Reader::from_path("fixtures/golden/sod_x/summary.csv").unwrap();
+    let h = r.headers().unwrap().clone();
+    let row = r.records().next().unwrap().unwrap();
+    let l1 = row[h.iter().position(|c| c == "riemann_l1_density [kg/m^3]").unwrap()].parse::<f64>().unwrap();
+    // A second-order MUSCL scheme at 200 cells: a few 1e-3 (first-order upwind: about 1e-2).
+    assert!(l1 < 5e-3, "{l1}");
+}

@@ -13,8 +13,9 @@ const SCENE: &str = "fixtures/scenes/membrane_pressure.toml";
 #[test]
 fn a_shell_scene_builds_only_a_shell() {
     let scene = Scene::load(Path::new(SCENE)).unwrap();
-    let parts = run::build(&scene).unwrap();
-    let names: Vec<&str> = parts.iter().map(|p| p.name()).collect();
+    let model = run::Model::build(&scene).unwrap();
+    let names: Vec<&str> = model.parts().iter().map(|p| p.name()).collect();
+    assert!(model.coupling.is_none());
     assert_eq!(names, ["shell"]);
 }
 

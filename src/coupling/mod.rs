@@ -14,10 +14,13 @@
 //!
 //! Since Σ Nᵢ = 1 the forces sum to zero: the coupling exchanges momentum and never makes it.
 //! Masses: the paper interpolates the master mass as Σ Nᵢ mᵢ; the velocity of the master point
-//! responds to an impulse J spread as Nᵢ J with 1/m_f = Σ Nᵢ² / mᵢ, which is the mass the
-//! stability limit and the implicit update use (closures: coupling masses).
+//! responds to an impulse J spread as Nᵢ J with 1/m_f = Σ Nᵢ² / mᵢ, and pairs that share fluid
+//! nodes share their mass; that is the mass the stability limit, the implicit drag and the wall
+//! use (closures C15).
 
+pub mod fluid;
 pub mod geometry;
+pub mod part;
 
 use crate::porous::PorousLayer;
 use crate::scene::DragUpdate;
@@ -55,9 +58,18 @@ pub enum Sides {
 pub enum Law {
     /// The fabric lets fluid through against the Ergun law.
     Porous,
-    /// A wall that lets no fluid through: a penalty on the penetration depth, stiffness
-    /// `k = factor · m_r / Δt²` (as explicit contact), acting once n_s · d < 0.
-    Impermeable { factor: f64 },
+    /// A wall that lets no fluid through, acting once n_s · d < 0: the impulse that stops the
+    /// pair's approach and takes back `factor` of the penetration per step (a penalty with the
+    /// stiffness `factor · m_r / Δt²` and critical damping `m_r / Δt`, stable at any Δt).
+    Impermeable {
+        /// Fraction of the penetration taken back per step, in (0, 1]. Default 0.1.
+        #[serde(default = "default_factor")]
+        factor: f64,
+    },
+}
+
+fn default_factor() -> f64 {
+    0.1
 }
 
 /// A coupling between one shell part and the fluid.
@@ -75,12 +87,20 @@ pub struct Coupling {
     pub outside: usize,
     /// Total force on the fluid in the last step [N].
     pub force_on_fluid: Vector3<f64>,
+    /// Largest |w| of the active pairs in the last step, and for how many steps in a row it grew
+    /// while Δt was above the explicit drag limit (the signature of the drag's instability).
+    pub max_w: f64,
+    pub growing: usize,
+    /// The smallest explicit limit 2 m_r / k of the active pairs in the last step [s].
+    pub last_limit: f64,
 }
 
 /// One structure node's pair data for a step.
 struct Pair {
+    /// Distinct fluid nodes of the master element (`count` of them) and their weights.
     nodes: [usize; 8],
     weights: [f64; 8],
+    count: usize,
     v_rel: Vector3<f64>,
     normal: Vector3<f64>,
     area: f64,
@@ -98,26 +118,54 @@ impl Coupling {
             active: vec![false; nodes],
             outside: 0,
             force_on_fluid: Vector3::zeros(),
+            max_w: 0.0,
+            growing: 0,
+            last_limit: f64::INFINITY,
         }
     }
 
-    fn pair(
-        &self,
-        s: usize,
-        shell: &Shell,
-        medium: &dyn Medium,
-        normals: &[Vector3<f64>],
-        areas: &[f64],
-    ) -> Option<Pair> {
-        let (nodes, weights) = medium.master(&shell.x[s])?;
-        let mut v_f = Vector3::zeros();
-        let mut inv_mf = 0.0;
-        for k in 0..8 {
-            v_f += medium.velocity(nodes[k]) * weights[k];
-            inv_mf += weights[k] * weights[k] / medium.mass(nodes[k]);
+    /// The located pairs of a step, with the fluid nodes' total weights W_i = Σ_s N_is (one
+    /// entry per distinct node: a periodic element may list a node twice) and each pair's reduced
+    /// mass 1/m_r = 1/m_s + Σ_i N_is W_i / m_i. For a lone pair this is Σ N²/m (the master
+    /// point's own inertia); pairs sharing fluid nodes share their mass (closures C15).
+    fn pairs(&self, shell: &Shell, medium: &dyn Medium) -> Vec<Option<Pair>> {
+        let (normals, areas) = geometry::normals_and_areas(shell);
+        let mut pairs: Vec<Option<Pair>> = (0..shell.x.len())
+            .map(|s| {
+                let (nodes, weights) = medium.master(&shell.x[s])?;
+                let (mut n, mut w) = ([usize::MAX; 8], [0.0; 8]);
+                let mut k = 0;
+                for j in 0..8 {
+                    match n[..k].iter().position(|&m| m == nodes[j]) {
+                        Some(i) => w[i] += weights[j],
+                        None => {
+                            (n[k], w[k]) = (nodes[j], weights[j]);
+                            k += 1;
+                        }
+                    }
+                }
+                let v_f: Vector3<f64> = (0..k).map(|i| medium.velocity(n[i]) * w[i]).sum();
+                let (v_rel, normal, area) = (shell.v[s] - v_f, normals[s], areas[s]);
+                Some(Pair { nodes: n, weights: w, count: k, v_rel, normal, area, reduced_mass: 0.0 })
+            })
+            .collect();
+        let mut total = std::collections::BTreeMap::new();
+        for p in pairs.iter().flatten() {
+            for i in 0..p.count {
+                *total.entry(p.nodes[i]).or_insert(0.0) += p.weights[i];
+            }
         }
-        let reduced_mass = 1.0 / (1.0 / shell.mass[s] + inv_mf);
-        Some(Pair { nodes, weights, v_rel: shell.v[s] - v_f, normal: normals[s], area: areas[s], reduced_mass })
+        for (s, p) in pairs.iter_mut().enumerate() {
+            if let Some(p) = p {
+                let inv_mf: f64 =
+                    (0..p.count).map(|i| p.weights[i] * total[&p.nodes[i]] / medium.mass(p.nodes[i])).sum();
+                // A node held in all three translations does not move: its mass counts as infinite.
+                let held = shell.fixity[s][..3].iter().all(|&f| f);
+                let inv_ms = if held { 0.0 } else { 1.0 / shell.mass[s] };
+                p.reduced_mass = 1.0 / (inv_ms + inv_mf);
+            }
+        }
+        pairs
     }
 
     /// The explicit stability limit of the drag, min over pairs of 2 m_r / k with
@@ -126,9 +174,9 @@ impl Coupling {
         if self.update == DragUpdate::Implicit || !matches!(self.law, Law::Porous) {
             return f64::INFINITY;
         }
-        let (normals, areas) = geometry::normals_and_areas(shell);
-        (0..shell.x.len())
-            .filter_map(|s| self.pair(s, shell, medium, &normals, &areas))
+        self.pairs(shell, medium)
+            .into_iter()
+            .flatten()
             .map(|p| {
                 let w = p.v_rel.dot(&p.normal);
                 2.0 * p.reduced_mass / self.layer.drag_stiffness(w, p.area)
@@ -139,11 +187,11 @@ impl Coupling {
     /// Steps 1–4 of the module doc for a step of length `dt`: updates the penetration depths and
     /// adds the coupling forces to the shell's force buffer and to the fluid.
     pub fn apply(&mut self, dt: f64, shell: &mut Shell, medium: &mut dyn Medium) {
-        let (normals, areas) = geometry::normals_and_areas(shell);
         self.outside = 0;
         self.force_on_fluid = Vector3::zeros();
-        for s in 0..shell.x.len() {
-            let Some(p) = self.pair(s, shell, medium, &normals, &areas) else {
+        let (mut max_w, mut limit) = (0.0_f64, f64::INFINITY);
+        for (s, p) in self.pairs(shell, medium).into_iter().enumerate() {
+            let Some(p) = p else {
                 self.outside += 1;
                 self.active[s] = false;
                 continue;
@@ -158,23 +206,45 @@ impl Coupling {
                         continue;
                     }
                     let w = p.v_rel.dot(&p.normal);
+                    max_w = max_w.max(w.abs());
+                    limit = limit.min(2.0 * p.reduced_mass / self.layer.drag_stiffness(w, p.area));
                     p.normal * self.normal_force(w, p.area, p.reduced_mass, dt)
                 }
                 Law::Impermeable { factor } => {
-                    self.active[s] = penetrated;
-                    if !penetrated {
+                    // The impulse that leaves the pair moving apart at the rate that removes the
+                    // fraction `factor` of the penetration per step: w⁺ = −factor d_n/Δt, i.e.
+                    // F_n = m_r (w + factor d_n/Δt)/Δt on the fluid; it only ever pushes (F_n ≤ 0).
+                    let (w, dn) = (p.v_rel.dot(&p.normal), p.normal.dot(&self.depth[s]));
+                    let f_n = (p.reduced_mass * (w + factor * dn / dt) / dt).min(0.0);
+                    self.active[s] = penetrated && f_n < 0.0;
+                    if !self.active[s] {
                         continue;
                     }
-                    // Pushes the fluid out along −n_s by its penetration (F on the fluid).
-                    p.normal * (factor * p.reduced_mass / (dt * dt) * p.normal.dot(&self.depth[s]))
+                    p.normal * f_n
                 }
             };
             shell.force_buffer[s] -= f; // Eq 20
-            for k in 0..8 {
+            for k in 0..p.count {
                 medium.add_force(p.nodes[k], f * p.weights[k]); // Eq 21
             }
             self.force_on_fluid += f;
         }
+        let above = self.update == DragUpdate::Explicit && dt > limit;
+        self.growing = if above && max_w > self.max_w { self.growing + 1 } else { 0 };
+        (self.max_w, self.last_limit) = (max_w, limit);
+    }
+
+    /// The drag's instability, caught: |w| grew for three steps in a row with Δt above the explicit
+    /// limit. Returns the diagnosis.
+    pub fn diagnose(&self, dt: f64) -> Option<String> {
+        (self.growing >= 3 || !self.max_w.is_finite()).then(|| {
+            format!(
+                "coupling: the relative normal velocity grew to {:.4e} m/s over {} steps; dt = {dt:.4e} s is above the \
+                 explicit Ergun drag limit 2 m_r/k = {:.4e} s (k = A e (a + 2b|w|)); lower run.safety or run.dt, or use \
+                 coupling.drag_update = \"implicit\"",
+                self.max_w, self.growing, self.last_limit
+            )
+        })
     }
 
     /// The normal force on the fluid [N] for the relative normal velocity `w`.

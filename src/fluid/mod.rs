@@ -1,1 +1,593 @@
-//! Eulerian fluid (Eq 1-12). Work in progress: see spec/fluid.md.
+//! Eulerian fluid (Eq 1–12): compressible Navier–Stokes on a fixed Cartesian grid of 8-node
+//! hexahedra, solved by operator splitting as hydrocodes do — an explicit Lagrangian phase
+//! (Eq 8–11) followed by an advection (remap) phase (Eq 12) back onto the fixed grid (w = 0).
+//! See `spec/fluid.md` for every closure and the test that checks it.
+//!
+//! Naming: fields with a `0` suffix are at the start of the step (time n); `_half` at n + ½;
+//! `vbar` is the time-centred nodal velocity (v⁰ + v¹)/2. Element fields (`rho`, `e`, `p`, `q`)
+//! live at element centres, velocities and masses at nodes (see `grid` for numbering).
+//!
+//! One step ([`Fluid::step`]):
+//! 1. forces (`lagrange`): one-point quadrature of Eq 5 + artificial viscosity + hourglass, with
+//!    the predictor pressure p^{n+½}; nodal masses from the elements; external forces added;
+//! 2. velocities v¹ = v⁰ + Δt F / m (Eq 8), then velocity boundary conditions (Eq 6, walls);
+//! 3. volume fluxes Δt A v̄·n through the fixed faces; density from ρJ = ρ₀ (Eq 10–11) and energy
+//!    from Eq 9 with the work of the same fluxes (so the Lagrangian phase conserves total energy);
+//! 4. advection (`advection`): directional sweeps x, y, z (odd steps z, y, x) of mass, energy and
+//!    nodal momentum, donor cell or Van Leer (Eq 12); ambient elements reset.
+
+// Index loops mirror the index notation of the equations (components c, axes d, local nodes a).
+#![allow(clippy::needless_range_loop)]
+
+pub mod advection;
+pub mod boundary;
+pub mod config;
+pub mod eos;
+pub mod exact;
+pub mod grid;
+pub mod lagrange;
+pub mod part;
+pub mod stress;
+pub mod timestep;
+
+pub use config::{
+    AdvectionScheme, ArtificialViscositySpec, BoundariesSpec, BoundarySpec, FluidSpec, GasSpec, GridSpec, InflowSpec,
+    OutflowSpec, PerturbationSpec, PerturbedField, RegionSpec, StateSpec, WaveShape,
+};
+pub use eos::IdealGas;
+pub use grid::{shape_functions, Grid};
+pub use timestep::{StableDt, StableLimit};
+
+use crate::error::{Error, FieldError};
+
+/// Body sources added to the Lagrangian phase, for manufactured solutions and body forces.
+pub trait Source {
+    /// Momentum source f [N/m³] at point `x` and time `t` (added to Eq 8).
+    fn momentum(&self, x: [f64; 3], t: f64) -> [f64; 3];
+    /// Internal-energy source [W/m³] at `x`, `t` (added to Eq 9).
+    fn energy(&self, x: [f64; 3], t: f64) -> f64;
+}
+
+/// Conserved totals of the fluid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Totals {
+    /// Σ ρ V [kg].
+    pub mass: f64,
+    /// Σ m_n v_n over nodes [kg m/s].
+    pub momentum: [f64; 3],
+    /// Σ ρ V e [J].
+    pub energy_internal: f64,
+    /// Σ ½ m_n |v_n|² over nodes [J].
+    pub energy_kinetic: f64,
+}
+
+impl Totals {
+    /// Internal plus kinetic energy [J].
+    pub fn energy_total(&self) -> f64 {
+        self.energy_internal + self.energy_kinetic
+    }
+}
+
+/// Where and why the state went bad.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnosis {
+    /// Element index (or node index when `node` is true).
+    pub index: usize,
+    /// True when `index` is a node.
+    pub node: bool,
+    /// Element centre or node position [m].
+    pub position: [f64; 3],
+    /// What was found, e.g. `density = -1e-3`.
+    pub what: String,
+}
+
+impl std::fmt::Display for Diagnosis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [x, y, z] = self.position;
+        let kind = if self.node { "node" } else { "element" };
+        write!(f, "{} at {kind} {} ({x:.6e}, {y:.6e}, {z:.6e}) m", self.what, self.index)
+    }
+}
+
+/// The Eulerian fluid: grid, state and scratch buffers (allocated once in [`Fluid::new`]).
+#[derive(Debug, Clone)]
+pub struct Fluid {
+    pub(crate) grid: Grid,
+    pub(crate) gas: IdealGas,
+    /// Dynamic viscosity μ [Pa s].
+    pub(crate) mu: f64,
+    pub(crate) scheme: AdvectionScheme,
+    pub(crate) energy_conserving: bool,
+    pub(crate) c_lin: f64,
+    pub(crate) c_quad: f64,
+    pub(crate) c_hg: f64,
+    /// Face conditions x_min, x_max, y_min, y_max, z_min, z_max.
+    pub(crate) bc: [BoundarySpec; 6],
+    /// Elements held at (ρ, e).
+    pub(crate) ambient: Vec<(usize, f64, f64)>,
+    /// Nodes of each face (empty for periodic faces).
+    pub(crate) face_nodes: [Vec<usize>; 6],
+    /// Outflow traction as nodal forces per step: (node, force [N]).
+    pub(crate) outflow_force: Vec<(usize, [f64; 3])>,
+
+    // Element fields.
+    /// Density ρ [kg/m³].
+    pub(crate) rho: Vec<f64>,
+    /// Specific internal energy e [J/kg].
+    pub(crate) e: Vec<f64>,
+    /// Pressure p [Pa] (kept equal to the EOS of ρ, e between steps).
+    pub(crate) p: Vec<f64>,
+    /// Artificial viscosity q of the last step [Pa].
+    pub(crate) q: Vec<f64>,
+    /// Predictor pressure p^{n+½} [Pa].
+    pub(crate) p_half: Vec<f64>,
+    /// Viscous stress τ(v⁰) [Pa], when μ > 0.
+    pub(crate) tau: Vec<[f64; 6]>,
+    /// a_h h_α,c(v⁰): hourglass coefficient times hourglass velocities [N], when Q_hg > 0.
+    pub(crate) hg: Vec<[f64; 12]>,
+
+    // Node fields.
+    /// Velocity [m/s], component-major.
+    pub(crate) v: [Vec<f64>; 3],
+    /// Velocity at the start of the step.
+    pub(crate) v0: [Vec<f64>; 3],
+    /// Time-centred velocity (v⁰ + v¹)/2.
+    pub(crate) vbar: [Vec<f64>; 3],
+    /// Lumped mass [kg].
+    pub(crate) mass: Vec<f64>,
+    /// Lumped (dual-cell) volume [m³].
+    pub(crate) node_vol: Vec<f64>,
+    /// Internal force of the step [N] and lumped mass [kg] being assembled, per node
+    /// (fx, fy, fz, m): interleaved because the element loop scatters all four to the same node.
+    pub(crate) force: Vec<[f64; 4]>,
+    /// External forces added by the caller for the next step [N]; cleared by each step.
+    pub(crate) ext: [Vec<f64>; 3],
+    /// Kinetic energy lost by the momentum remap during the step [J], per node.
+    pub(crate) dke: Vec<f64>,
+
+    // Faces and advection scratch.
+    /// Volume swept through each face in the step [m³], per axis (positive along +axis).
+    pub(crate) vol_flux: [Vec<f64>; 3],
+    /// Mass flux of the current sweep through each face of its axis [kg].
+    pub(crate) mass_flux: Vec<f64>,
+    pub(crate) pre_vol: Vec<f64>,
+    pub(crate) post_vol: Vec<f64>,
+    /// Element masses after the current sweep [kg].
+    pub(crate) post_mass: Vec<f64>,
+    pub(crate) mom_lines: Vec<advection::LineScratch>,
+    pub(crate) cell_lines: Vec<advection::CellLine>,
+
+    /// Simulated time [s].
+    pub(crate) time: f64,
+    /// Time at which velocity boundary conditions are evaluated (t + Δt during a step).
+    pub(crate) t_bc: f64,
+    /// Steps taken.
+    pub(crate) steps: u64,
+}
+
+impl Fluid {
+    /// Builds the fluid of a validated spec (the spec is validated again; the first bad field is
+    /// returned as [`Error::Domain`] — call [`FluidSpec::validate`] first to report them all).
+    pub fn new(spec: &FluidSpec) -> Result<Fluid, Error> {
+        let mut errs: Vec<FieldError> = Vec::new();
+        spec.validate("fluid", &mut errs);
+        if let Some(e) = errs.into_iter().next() {
+            return Err(Error::Domain(e));
+        }
+        let g = &spec.grid;
+        let bc = spec.boundaries.faces().map(|b| b.clone());
+        let periodic = [0, 1, 2].map(|d| matches!(bc[2 * d], BoundarySpec::Periodic));
+        let grid = Grid::new(g.origin, g.lengths, [g.nx, g.ny, g.nz], periodic);
+        let gas = IdealGas { gamma: spec.gas.gamma };
+        let ne = grid.num_elements();
+        let nn = grid.num_nodes();
+        let zeros_n = || vec![0.0; nn];
+        let faces = [0, 1, 2].map(|d| {
+            let mut n = grid.n;
+            n[d] += 1;
+            n[0] * n[1] * n[2]
+        });
+        let max_faces = faces.iter().copied().max().unwrap_or(0);
+        let mut f = Fluid {
+            gas,
+            mu: spec.gas.viscosity,
+            scheme: spec.advection,
+            energy_conserving: spec.energy_conserving,
+            c_lin: spec.artificial_viscosity.linear,
+            c_quad: spec.artificial_viscosity.quadratic,
+            c_hg: spec.hourglass,
+            bc,
+            ambient: Vec::new(),
+            face_nodes: Default::default(),
+            outflow_force: Vec::new(),
+            rho: vec![0.0; ne],
+            e: vec![0.0; ne],
+            p: vec![0.0; ne],
+            q: vec![0.0; ne],
+            p_half: vec![0.0; ne],
+            tau: if spec.gas.viscosity > 0.0 { vec![[0.0; 6]; ne] } else { Vec::new() },
+            hg: if spec.hourglass > 0.0 { vec![[0.0; 12]; ne] } else { Vec::new() },
+            v: [zeros_n(), zeros_n(), zeros_n()],
+            v0: [zeros_n(), zeros_n(), zeros_n()],
+            vbar: [zeros_n(), zeros_n(), zeros_n()],
+            mass: zeros_n(),
+            node_vol: zeros_n(),
+            force: vec![[0.0; 4]; nn],
+            ext: [zeros_n(), zeros_n(), zeros_n()],
+            dke: zeros_n(),
+            vol_flux: faces.map(|n| vec![0.0; n]),
+            mass_flux: vec![0.0; max_faces],
+            pre_vol: vec![0.0; ne],
+            post_vol: vec![0.0; ne],
+            post_mass: vec![0.0; ne],
+            mom_lines: vec![advection::LineScratch::new(grid.n.iter().copied().max().unwrap_or(1)); advection::BLOCK],
+            cell_lines: vec![advection::CellLine::new(grid.n.iter().copied().max().unwrap_or(1)); advection::BLOCK],
+            time: 0.0,
+            t_bc: 0.0,
+            steps: 0,
+            grid,
+        };
+        f.initialise(spec);
+        Ok(f)
+    }
+
+    fn initialise(&mut self, spec: &FluidSpec) {
+        let gamma = self.gas.gamma;
+        let ne = self.grid.num_elements();
+        let mut p = vec![0.0; ne];
+        let mut vel = vec![[0.0; 3]; ne];
+        for el in 0..ne {
+            let x = self.grid.element_centre(el);
+            let mut s = spec.initial.clone();
+            for r in &spec.regions {
+                if r.contains(x) {
+                    s = r.state();
+                }
+            }
+            self.rho[el] = s.rho;
+            p[el] = s.pressure(gamma);
+            vel[el] = s.velocity;
+        }
+        for pert in &spec.perturbations {
+            match pert.field {
+                PerturbedField::Rho | PerturbedField::P => {
+                    for el in 0..ne {
+                        let dv = pert.value(self.grid.element_centre(el), self.grid.origin);
+                        match pert.field {
+                            PerturbedField::Rho => self.rho[el] += dv,
+                            _ => p[el] += dv,
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        for el in 0..ne {
+            self.e[el] = self.gas.energy(self.rho[el], p[el]);
+        }
+        // Node velocity: average of the initial velocities of the adjacent elements.
+        let nn = self.grid.num_nodes();
+        let mut count = vec![0.0; nn];
+        let v_elem = self.grid.volume();
+        for (el, ve) in vel.iter().enumerate() {
+            for node in self.grid.element_nodes(el) {
+                for c in 0..3 {
+                    self.v[c][node] += ve[c];
+                }
+                count[node] += 1.0;
+                self.node_vol[node] += 0.125 * v_elem;
+            }
+        }
+        for node in 0..nn {
+            let x = self.grid.node_position(node);
+            for c in 0..3 {
+                self.v[c][node] /= count[node];
+            }
+            for pert in &spec.perturbations {
+                let c = match pert.field {
+                    PerturbedField::Vx => 0,
+                    PerturbedField::Vy => 1,
+                    PerturbedField::Vz => 2,
+                    _ => continue,
+                };
+                self.v[c][node] += pert.value(x, self.grid.origin);
+            }
+        }
+        for r in &spec.ambient {
+            let s = r.state();
+            let e = self.gas.energy(s.rho, s.pressure(gamma));
+            for el in 0..ne {
+                if r.contains(self.grid.element_centre(el)) {
+                    self.ambient.push((el, s.rho, e));
+                }
+            }
+        }
+        self.ambient.sort_by_key(|a| a.0);
+        self.ambient.dedup_by_key(|a| a.0);
+        self.build_face_nodes();
+        self.build_outflow_forces();
+        self.apply_ambient();
+        self.apply_velocity_bcs(false);
+        self.update_pressure();
+        self.update_nodal_mass();
+    }
+
+    /// Recomputes p from ρ and e in every element.
+    pub(crate) fn update_pressure(&mut self) {
+        let gas = self.gas;
+        for ((p, &r), &e) in self.p.iter_mut().zip(&self.rho).zip(&self.e) {
+            *p = gas.pressure(r, e);
+        }
+    }
+
+    /// Lumped nodal masses m_n = Σ ρ_e V / 8 over the element slots of each node.
+    pub(crate) fn update_nodal_mass(&mut self) {
+        self.mass.iter_mut().for_each(|m| *m = 0.0);
+        let v8 = 0.125 * self.grid.volume();
+        for el in 0..self.grid.num_elements() {
+            let m = v8 * self.rho[el];
+            for node in self.grid.element_nodes(el) {
+                self.mass[node] += m;
+            }
+        }
+    }
+
+    /// One whole step of length `dt` [s]: Lagrangian phase, then advection.
+    pub fn step(&mut self, dt: f64) {
+        self.step_impl(dt, None);
+    }
+
+    /// One step with body sources (manufactured solutions): f in Eq 8, an energy source in Eq 9,
+    /// both evaluated at t + Δt/2.
+    pub fn step_with_sources(&mut self, dt: f64, source: &dyn Source) {
+        self.step_impl(dt, Some(source));
+    }
+
+    fn step_impl(&mut self, dt: f64, source: Option<&dyn Source>) {
+        self.lagrange_forces(dt, source);
+        // (the coupling adds its nodal forces here, before the velocity update)
+        self.lagrange_velocities(dt, source);
+        self.lagrange_volumes(dt, source);
+        self.advect();
+        self.end_step(dt);
+    }
+
+    /// Last part of a step driven through the split methods: advances the time by `dt` and the
+    /// step count (which alternates the sweep order). [`Fluid::step`] calls it itself.
+    pub fn end_step(&mut self, dt: f64) {
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// Adds an external force [N] to `node` for the next step (Eq 21's N_i F); cleared by the step.
+    pub fn add_nodal_force(&mut self, node: usize, f: [f64; 3]) {
+        for c in 0..3 {
+            self.ext[c][node] += f[c];
+        }
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    /// The gas.
+    pub fn gas(&self) -> IdealGas {
+        self.gas
+    }
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Element densities [kg/m³].
+    pub fn density(&self) -> &[f64] {
+        &self.rho
+    }
+    /// Element specific internal energies [J/kg].
+    pub fn energy(&self) -> &[f64] {
+        &self.e
+    }
+    /// Element pressures [Pa].
+    pub fn pressure(&self) -> &[f64] {
+        &self.p
+    }
+    /// Nodal velocity component `c` (0 = x) [m/s].
+    pub fn velocity(&self, c: usize) -> &[f64] {
+        &self.v[c]
+    }
+    /// Velocity of node `n` [m/s].
+    pub fn node_velocity(&self, n: usize) -> [f64; 3] {
+        [self.v[0][n], self.v[1][n], self.v[2][n]]
+    }
+    /// Time-centred velocity (vⁿ + vⁿ⁺¹)/2 of node `n` in the current step [m/s], valid after
+    /// [`Fluid::lagrange_velocities`] (until then: that of the previous step).
+    pub fn node_velocity_mid(&self, n: usize) -> [f64; 3] {
+        [self.vbar[0][n], self.vbar[1][n], self.vbar[2][n]]
+    }
+    /// Lumped mass of node `n` [kg].
+    pub fn node_mass(&self, n: usize) -> f64 {
+        self.mass[n]
+    }
+    /// Position of node `n` [m].
+    pub fn node_position(&self, n: usize) -> [f64; 3] {
+        self.grid.node_position(n)
+    }
+    /// The 8 nodes of element `e` (local order of `grid`).
+    pub fn element_nodes(&self, e: usize) -> [usize; 8] {
+        self.grid.element_nodes(e)
+    }
+    /// Element containing `x` and the isoparametric coordinates of `x` in it.
+    pub fn locate(&self, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
+        self.grid.locate(x)
+    }
+    /// Velocity interpolated at `x` with the trilinear shape functions (Eq 21's master node).
+    pub fn velocity_at(&self, x: [f64; 3]) -> Option<[f64; 3]> {
+        let (el, xi) = self.grid.locate(x)?;
+        let n = shape_functions(xi);
+        let nodes = self.grid.element_nodes(el);
+        let mut v = [0.0; 3];
+        for a in 0..8 {
+            for (c, vc) in v.iter_mut().enumerate() {
+                *vc += n[a] * self.v[c][nodes[a]];
+            }
+        }
+        Some(v)
+    }
+
+    /// Sets the state of element `el`: density [kg/m³] and specific internal energy [J/kg].
+    /// Nodal masses follow at the next step (or call [`Fluid::set_elements_with`]).
+    pub fn set_element_state(&mut self, el: usize, rho: f64, e: f64) {
+        self.rho[el] = rho;
+        self.e[el] = e;
+        self.p[el] = self.gas.pressure(rho, e);
+    }
+
+    /// Sets the state of every element from a function of the element centre returning (ρ, e).
+    pub fn set_elements_with(&mut self, f: impl Fn([f64; 3]) -> (f64, f64)) {
+        for el in 0..self.grid.num_elements() {
+            let (r, e) = f(self.grid.element_centre(el));
+            self.rho[el] = r;
+            self.e[el] = e;
+        }
+        self.update_pressure();
+        self.update_nodal_mass();
+    }
+
+    /// Sets every nodal velocity from a function of the node position (boundary conditions are
+    /// re-applied).
+    pub fn set_velocities_with(&mut self, f: impl Fn([f64; 3]) -> [f64; 3]) {
+        for n in 0..self.grid.num_nodes() {
+            let v = f(self.grid.node_position(n));
+            for (c, vc) in v.iter().enumerate() {
+                self.v[c][n] = *vc;
+            }
+        }
+        self.t_bc = self.time;
+        self.apply_velocity_bcs(false);
+    }
+
+    /// Fields of each element centre: x, y, z [m], ρ [kg/m³], p [Pa], e [J/kg], vx, vy, vz [m/s].
+    /// The element velocity is the plain average of its 8 nodal velocities.
+    pub fn element_fields(&self) -> impl Iterator<Item = [f64; 9]> + '_ {
+        (0..self.grid.num_elements()).map(move |el| {
+            let [x, y, z] = self.grid.element_centre(el);
+            let v = self.element_velocity(el);
+            [x, y, z, self.rho[el], self.p[el], self.e[el], v[0], v[1], v[2]]
+        })
+    }
+
+    /// Average of the 8 nodal velocities of element `el` [m/s].
+    pub fn element_velocity(&self, el: usize) -> [f64; 3] {
+        let nodes = self.grid.element_nodes(el);
+        [0, 1, 2].map(|c| 0.125 * nodes.iter().map(|&n| self.v[c][n]).sum::<f64>())
+    }
+
+    /// Conserved totals (nodal masses recomputed from the element densities).
+    pub fn totals(&self) -> Totals {
+        let vol = self.grid.volume();
+        let mut mass = 0.0;
+        let mut ei = 0.0;
+        for (r, e) in self.rho.iter().zip(&self.e) {
+            mass += r * vol;
+            ei += r * vol * e;
+        }
+        let mut m_node = vec![0.0; self.grid.num_nodes()];
+        for el in 0..self.grid.num_elements() {
+            for n in self.grid.element_nodes(el) {
+                m_node[n] += 0.125 * vol * self.rho[el];
+            }
+        }
+        let mut mom = [0.0; 3];
+        let mut ek = 0.0;
+        for (n, m) in m_node.iter().enumerate() {
+            let mut v2 = 0.0;
+            for c in 0..3 {
+                mom[c] += m * self.v[c][n];
+                v2 += self.v[c][n] * self.v[c][n];
+            }
+            ek += 0.5 * m * v2;
+        }
+        Totals { mass, momentum: mom, energy_internal: ei, energy_kinetic: ek }
+    }
+
+    /// Finds the first element with a non-finite or non-positive density or pressure (or a
+    /// non-finite internal energy), or the first node with a non-finite velocity.
+    pub fn check_state(&self) -> Result<(), Diagnosis> {
+        for el in 0..self.grid.num_elements() {
+            let (r, p, e) = (self.rho[el], self.p[el], self.e[el]);
+            let what = if !(r.is_finite() && r > 0.0) {
+                Some(format!("density = {r:e} kg/m³"))
+            } else if !(p.is_finite() && p > 0.0) {
+                Some(format!("pressure = {p:e} Pa"))
+            } else if !e.is_finite() {
+                Some(format!("internal energy = {e:e} J/kg"))
+            } else {
+                None
+            };
+            if let Some(what) = what {
+                return Err(Diagnosis { index: el, node: false, position: self.grid.element_centre(el), what });
+            }
+        }
+        for n in 0..self.grid.num_nodes() {
+            let v = self.node_velocity(n);
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(Diagnosis {
+                    index: n,
+                    node: true,
+                    position: self.grid.node_position(n),
+                    what: format!("velocity = ({:e}, {:e}, {:e}) m/s", v[0], v[1], v[2]),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// VTK points: the full `(nx+1)(ny+1)(nz+1)` lattice (periodic node planes duplicated),
+    /// x fastest.
+    pub fn vtk_points(&self) -> Vec<[f64; 3]> {
+        let g = &self.grid;
+        let mut pts = Vec::with_capacity((g.n[0] + 1) * (g.n[1] + 1) * (g.n[2] + 1));
+        for k in 0..=g.n[2] {
+            for j in 0..=g.n[1] {
+                for i in 0..=g.n[0] {
+                    pts.push([
+                        g.origin[0] + i as f64 * g.h[0],
+                        g.origin[1] + j as f64 * g.h[1],
+                        g.origin[2] + k as f64 * g.h[2],
+                    ]);
+                }
+            }
+        }
+        pts
+    }
+
+    /// For each VTK point, the fluid node it shows.
+    pub fn vtk_point_nodes(&self) -> Vec<usize> {
+        let g = &self.grid;
+        let mut out = Vec::with_capacity((g.n[0] + 1) * (g.n[1] + 1) * (g.n[2] + 1));
+        for k in 0..=g.n[2] {
+            for j in 0..=g.n[1] {
+                for i in 0..=g.n[0] {
+                    out.push(g.node(i, j, k));
+                }
+            }
+        }
+        out
+    }
+
+    /// VTK_HEXAHEDRON connectivity (indices into [`Fluid::vtk_points`]), one per element in
+    /// element order.
+    pub fn vtk_cells(&self) -> Vec<[usize; 8]> {
+        let g = &self.grid;
+        let (px, py) = (g.n[0] + 1, g.n[1] + 1);
+        (0..g.num_elements())
+            .map(|el| {
+                let [i, j, k] = g.elem_ijk(el);
+                grid::OFFSET.map(|o| (i + o[0]) + px * ((j + o[1]) + py * (k + o[2])))
+            })
+            .collect()
+    }
+}

@@ -120,11 +120,22 @@ impl Plot {
     }
 
     fn draw(&self, path: &Path) -> std::result::Result<(), String> {
-        let err = |e: &dyn std::fmt::Display| e.to_string();
         let root = BitMapBackend::new(path, (960, 640)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(&e))?;
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        self.draw_on(&root)?;
+        root.present().map_err(|e| e.to_string())
+    }
+
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> std::result::Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
         let ((x0, x1), (y0, y1)) = self.range();
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 24))
             .margin(16)
             .x_label_area_size(48)
@@ -146,7 +157,11 @@ impl Plot {
             let anno = match s.mark {
                 Mark::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(2))),
                 Mark::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, color.stroke_width(2))),
-                Mark::Points => chart.draw_series(pts.map(|p| Circle::new(p, 5, color.filled()))),
+                Mark::Points => {
+                    // Dense data get small marks, so the line beneath stays visible.
+                    let r = if s.points.len() > 100 { 2 } else { 5 };
+                    chart.draw_series(pts.map(move |p| Circle::new(p, r, color.filled())))
+                }
             }
             .map_err(|e| err(&e))?;
             anno.label(s.label.clone())
@@ -165,6 +180,27 @@ impl Plot {
             .border_style(BLACK)
             .draw()
             .map_err(|e| err(&e))?;
-        root.present().map_err(|e| err(&e))
+        Ok(())
     }
+}
+
+/// Several charts stacked in one PNG (written to a temporary name, then renamed into place).
+pub fn write_panels(path: &Path, plots: &[Plot]) -> Result<()> {
+    register_font();
+    let fail = |m: String| Error::Write { file: path.to_path_buf(), message: m };
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp.png"));
+    let draw = || -> std::result::Result<(), String> {
+        let root = BitMapBackend::new(&tmp, (960, 400 * plots.len() as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        for (area, p) in root.split_evenly((plots.len(), 1)).iter().zip(plots) {
+            p.draw_on(area)?;
+        }
+        root.present().map_err(|e| e.to_string())
+    };
+    draw().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| fail(e.to_string()))
 }

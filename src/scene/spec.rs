@@ -1,7 +1,10 @@
 //! The scene's sections as Rust types. Field docs are the reference; `spec/scene-format.md` is
 //! written from them. Every section refuses unknown keys.
 
+use crate::coupling::part::CouplingSpec;
 use crate::error::{check, FieldError};
+use crate::fluid::part::RiemannSpec;
+use crate::fluid::FluidSpec;
 use crate::porous::{self, Ergun, PorousLayer};
 use crate::shell::config::ShellSpec;
 use serde::{Deserialize, Serialize};
@@ -24,9 +27,29 @@ pub struct Scene {
     /// A Belytschko–Lin–Tsay shell part (Eq 13–17).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shell: Option<ShellSpec>,
+    /// The Eulerian fluid (Eq 1–12).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fluid: Option<FluidSpec>,
+    /// The coupling of the shell with the fluid through the porous law (Eq 18–21).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling: Option<CouplingSpec>,
+    /// Analytic solutions to compare with at the end.
+    #[serde(default)]
+    pub compare: CompareSpec,
     /// What is written besides summary.csv and history.csv.
     #[serde(default)]
     pub output: OutputSpec,
+}
+
+/// `[compare]`: what the run is checked against at the end.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSpec {
+    /// The exact Riemann solution of a shock tube: `{ axis = "x", interface = 0.5 }`; the left
+    /// state is `fluid.initial`, the right state `fluid.regions[0]`. Writes `riemann.png` and
+    /// L1 errors in the summary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub riemann: Option<RiemannSpec>,
 }
 
 /// `[output]`: files written besides the two tables.
@@ -166,11 +189,35 @@ impl Scene {
         if let Some(s) = &self.shell {
             s.validate("shell", errs);
         }
-        if self.sheet.is_none() && self.shell.is_none() {
+        if let Some(f) = &self.fluid {
+            f.validate("fluid", errs);
+        }
+        if let Some(c) = &self.coupling {
+            c.validate(errs);
+            if self.shell.is_none() || self.fluid.is_none() || self.porous.is_none() {
+                errs.push(FieldError::new(
+                    "coupling",
+                    "a coupling without its parts",
+                    "a scene with [shell], [fluid] and [porous] (the law of the fabric)",
+                ));
+            }
+        }
+        if let Some(r) = &self.compare.riemann {
+            check::finite(errs, "compare.riemann.interface", r.interface);
+            match &self.fluid {
+                Some(f) if !f.regions.is_empty() => {}
+                _ => errs.push(FieldError::new(
+                    "compare.riemann",
+                    "no fluid right state",
+                    "a [fluid] whose first [[fluid.regions]] is the right state",
+                )),
+            }
+        }
+        if self.sheet.is_none() && self.shell.is_none() && self.fluid.is_none() {
             errs.push(FieldError::new(
                 "(top level)",
                 "no part to run",
-                "at least one of the sections [sheet], [shell]",
+                "at least one of the sections [sheet], [shell], [fluid]",
             ));
         }
     }

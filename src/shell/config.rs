@@ -11,6 +11,12 @@ use serde::{Deserialize, Serialize};
 pub struct ShellSpec {
     /// The mesh generator: `{ kind = "rectangle", lx, ly, nx, ny }` or `{ kind = "disc", radius, n, m }`.
     pub mesh: MeshSpec,
+    /// Translation of the generated mesh [m]. Default `[0, 0, 0]`.
+    #[serde(default)]
+    pub offset: [f64; 3],
+    /// Initial velocity of every node [m/s]. Default at rest.
+    #[serde(default)]
+    pub velocity: [f64; 3],
     /// Shell thickness h [m], > 0.
     pub thickness: f64,
     pub material: MaterialSpec,
@@ -135,6 +141,10 @@ impl ShellSpec {
                 check::int_range(errs, &format!("{path}.mesh.m"), m as i64, 1, 1000);
             }
         }
+        for k in 0..3 {
+            check::finite(errs, &format!("{path}.offset[{k}]"), self.offset[k]);
+            check::finite(errs, &format!("{path}.velocity[{k}]"), self.velocity[k]);
+        }
         check::positive(errs, &format!("{path}.thickness"), self.thickness);
         self.material().validate(&format!("{path}.material"), errs);
         check::int_range(errs, &format!("{path}.points"), self.points as i64, 1, 5);
@@ -188,10 +198,15 @@ impl ShellSpec {
     }
 
     pub fn mesh(&self) -> Mesh {
-        match self.mesh {
+        let mut mesh = match self.mesh {
             MeshSpec::Rectangle { lx, ly, nx, ny } => Mesh::rectangle(lx, ly, nx, ny),
             MeshSpec::Disc { radius, n, m } => Mesh::disc(radius, n, m),
+        };
+        let offset = Vector3::from(self.offset);
+        for p in mesh.nodes.iter_mut() {
+            *p += offset;
         }
+        mesh
     }
 
     /// The shell this section describes, with its constraints and loads applied. Call after
@@ -200,6 +215,7 @@ impl ShellSpec {
         let mut s = Shell::new(self.mesh(), self.material(), self.thickness, self.points, self.hourglass);
         s.damping = self.damping;
         s.pressure = self.pressure;
+        s.v.iter_mut().for_each(|v| *v = Vector3::from(self.velocity));
         for (k, f) in self.fix.iter().enumerate() {
             let nodes = select(&s.mesh, &f.nodes);
             if nodes.is_empty() {

@@ -1,0 +1,523 @@
+//! Advection (remap) phase, Eq 12: the Lagrangian state is remapped back onto the fixed grid by
+//! directional sweeps (x, y, z on even steps, z, y, x on odd steps), each a 1D finite-volume
+//! update along grid lines, as in CloverLeaf.
+//!
+//! Contract:
+//! - Volume fluxes: the volume swept through face a of a line during the step, Δt A v̄·e_d, from
+//!   the Lagrangian phase (`vol_flux`, positive along +d). Because the Lagrangian volume is built
+//!   from the same fluxes, the sweeps return the grid exactly to its fixed volumes.
+//! - Sweep volumes of element E during the sweep along d: `pre` = V + Σ net outflow of the axes
+//!   not yet swept (this one included), `post` = `pre` − net outflow along d (the first sweep
+//!   starts from V_L, the last ends at V).
+//! - Element quantities: mass flux through face a is Vf ρ_f, energy flux Mf e_f, with ρ_f, e_f
+//!   the donor value (donor cell) or the donor value plus a limited slope times (1 − Courant)/2
+//!   (Van Leer MUSCL, monotonised-central limiter); ρ with the volume Courant number
+//!   |Vf| / pre_donor, e with the mass Courant number |Mf| / (ρ pre)_donor.
+//! - Nodal momentum on the staggered grid: the dual cell of a node holds 1/8 of the mass of each
+//!   element slot it touches. The mass flux through the dual face between nodes a−1 and a (which
+//!   lies on the centre plane of element column a−1) is 1/8 Σ (Mf_{a−1} + Mf_a) summed over the up
+//!   to four element lines around the node line; at a non-periodic end the outer dual face carries
+//!   2/8 Σ Mf of the boundary face. With these fluxes the dual masses before and after the sweep
+//!   are exactly the 1/8-sums of the element masses before and after, so each velocity component
+//!   is updated as m_post v_new = m_pre v_old + Σ in − Σ out of (dual mass flux × face velocity),
+//!   which conserves momentum exactly (to round-off).
+//! - Ghosts: periodic lines wrap; other ends use the ghost state of `boundary` for elements and a
+//!   copy of the end node for velocities (first order at those ends).
+
+use super::boundary::ghost_state;
+use super::config::{AdvectionScheme, BoundarySpec};
+use super::{Fluid, IdealGas};
+
+/// One node line of a momentum sweep (see `advect_momentum`): inputs `s` (transverse sums of
+/// face mass fluxes, faces 0..=n), `t` (of post-sweep element masses), `vel` (velocities with two
+/// ghosts each side, buffer a + 2 ↔ node a); outputs `vnew`, `mpost`, `dk`.
+#[derive(Debug, Clone)]
+pub struct LineScratch {
+    s: Vec<f64>,
+    t: Vec<f64>,
+    nf: Vec<f64>,
+    mpre: Vec<f64>,
+    mpost: Vec<f64>,
+    mpre_g: Vec<f64>,
+    vel: [Vec<f64>; 3],
+    sv: [Vec<f64>; 3],
+    mom: [Vec<f64>; 3],
+    kef: Vec<f64>,
+    vnew: [Vec<f64>; 3],
+    dk: Vec<f64>,
+}
+
+impl LineScratch {
+    /// Buffers for lines of at most `n` elements.
+    pub fn new(n: usize) -> Self {
+        let z = |k: usize| vec![0.0; n + k];
+        Self {
+            s: z(1),
+            t: z(1),
+            nf: z(2),
+            mpre: z(1),
+            mpost: z(1),
+            mpre_g: z(5),
+            vel: [z(5), z(5), z(5)],
+            sv: [z(5), z(5), z(5)],
+            mom: [z(2), z(2), z(2)],
+            kef: z(2),
+            vnew: [z(1), z(1), z(1)],
+            dk: z(1),
+        }
+    }
+
+    /// Dual fluxes and masses, ghosts, face velocities and the updated line of `nl` nodes
+    /// (`n` elements along the line).
+    fn remap(&mut self, n: usize, nl: usize, periodic: bool, scheme: AdvectionScheme) {
+        let ls = self;
+        // Dual fluxes nf[a] (left of node a, a = 0..=nl) and dual masses.
+        if periodic {
+            ls.nf[0] = 0.125 * (ls.s[n - 1] + ls.s[0]);
+            for a in 1..=nl {
+                ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
+            }
+            ls.mpost[0] = 0.125 * (ls.t[n - 1] + ls.t[0]);
+            for a in 1..nl {
+                ls.mpost[a] = 0.125 * (ls.t[a - 1] + ls.t[a]);
+            }
+        } else {
+            ls.nf[0] = 0.25 * ls.s[0];
+            for a in 1..=n {
+                ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
+            }
+            ls.nf[n + 1] = 0.25 * ls.s[n];
+            ls.mpost[0] = 0.125 * ls.t[0];
+            for a in 1..n {
+                ls.mpost[a] = 0.125 * (ls.t[a - 1] + ls.t[a]);
+            }
+            ls.mpost[n] = 0.125 * ls.t[n - 1];
+        }
+        for a in 0..nl {
+            ls.mpre[a] = ls.mpost[a] - ls.nf[a] + ls.nf[a + 1];
+            ls.mpre_g[a + 2] = ls.mpre[a];
+        }
+        // Ghosts (wrapped or copies of the end nodes).
+        for b in [0, 1, nl + 2, nl + 3] {
+            let src =
+                if periodic { ((b as isize - 2).rem_euclid(nl as isize)) as usize + 2 } else { b.clamp(2, nl + 1) };
+            ls.mpre_g[b] = ls.mpre_g[src];
+            for c in 0..3 {
+                ls.vel[c][b] = ls.vel[c][src];
+            }
+        }
+        match scheme {
+            AdvectionScheme::Donor => {
+                for a in 0..=nl {
+                    let flow = ls.nf[a];
+                    let dn = if flow > 0.0 { a + 1 } else { a + 2 };
+                    let mut ke = 0.0;
+                    for c in 0..3 {
+                        let vf = ls.vel[c][dn];
+                        ls.mom[c][a] = flow * vf;
+                        ke += vf * vf;
+                    }
+                    ls.kef[a] = 0.5 * flow * ke;
+                }
+            }
+            AdvectionScheme::VanLeer => {
+                for c in 0..3 {
+                    let (vl, sl) = (&ls.vel[c], &mut ls.sv[c]);
+                    for b in 1..nl + 3 {
+                        sl[b] = mc_slope(vl[b] - vl[b - 1], vl[b + 1] - vl[b]);
+                    }
+                }
+                for a in 0..=nl {
+                    let flow = ls.nf[a];
+                    let (dn, sgn) = if flow > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
+                    let half = sgn * (1.0 - flow.abs() / ls.mpre_g[dn]);
+                    let mut ke = 0.0;
+                    for c in 0..3 {
+                        let vf = ls.vel[c][dn] + half * ls.sv[c][dn];
+                        ls.mom[c][a] = flow * vf;
+                        ke += vf * vf;
+                    }
+                    ls.kef[a] = 0.5 * flow * ke;
+                }
+            }
+        }
+        for a in 0..nl {
+            let (mpre, mpost) = (ls.mpre[a], ls.mpost[a]);
+            let inv = 1.0 / mpost;
+            let mut dk = 0.0;
+            for c in 0..3 {
+                let v_old = ls.vel[c][a + 2];
+                let v_new = (v_old * mpre + ls.mom[c][a] - ls.mom[c][a + 1]) * inv;
+                ls.vnew[c][a] = v_new;
+                dk += mpre * v_old * v_old - mpost * v_new * v_new;
+            }
+            ls.dk[a] = 0.5 * dk + ls.kef[a] - ls.kef[a + 1];
+        }
+    }
+}
+
+/// Lines swept together along y and z (see `advect_cells`).
+pub(crate) const BLOCK: usize = 8;
+
+/// One element line of a mass/energy sweep, with two ghost cells on each side
+/// (line index a ↔ buffer index a + 2 for `rho`, `e`, `pre`; faces and outputs unshifted).
+#[derive(Debug, Clone)]
+pub struct CellLine {
+    rho: Vec<f64>,
+    e: Vec<f64>,
+    pre: Vec<f64>,
+    post: Vec<f64>,
+    vol: Vec<f64>,
+    mf: Vec<f64>,
+    ef: Vec<f64>,
+    sr: Vec<f64>,
+    se: Vec<f64>,
+    rho_new: Vec<f64>,
+    e_new: Vec<f64>,
+    m_new: Vec<f64>,
+}
+
+impl CellLine {
+    /// Buffers for lines of at most `n` elements.
+    pub fn new(n: usize) -> Self {
+        let z = |k: usize| vec![0.0; n + k];
+        Self {
+            rho: z(4),
+            e: z(4),
+            pre: z(4),
+            post: z(0),
+            vol: z(1),
+            mf: z(1),
+            ef: z(1),
+            sr: z(4),
+            se: z(4),
+            rho_new: z(0),
+            e_new: z(0),
+            m_new: z(0),
+        }
+    }
+
+    /// Ghosts, face fluxes and the updated line (`rho_new`, `e_new`, `m_new`) of `n` elements.
+    fn remap(
+        &mut self,
+        n: usize,
+        periodic: bool,
+        bc: (&BoundarySpec, &BoundarySpec),
+        gas: IdealGas,
+        scheme: AdvectionScheme,
+    ) {
+        let l = self;
+        if periodic {
+            for gh in [0usize, 1, n + 2, n + 3] {
+                let src = ((gh as isize - 2).rem_euclid(n as isize)) as usize + 2;
+                l.rho[gh] = l.rho[src];
+                l.e[gh] = l.e[src];
+                l.pre[gh] = l.pre[src];
+            }
+        } else {
+            let (rl, el) = ghost_state(bc.0, gas, l.rho[2], l.e[2]);
+            let (rh, eh) = ghost_state(bc.1, gas, l.rho[n + 1], l.e[n + 1]);
+            l.rho[0] = rl;
+            l.rho[1] = rl;
+            l.e[0] = el;
+            l.e[1] = el;
+            l.pre[0] = l.pre[2];
+            l.pre[1] = l.pre[2];
+            l.rho[n + 2] = rh;
+            l.rho[n + 3] = rh;
+            l.e[n + 2] = eh;
+            l.e[n + 3] = eh;
+            l.pre[n + 2] = l.pre[n + 1];
+            l.pre[n + 3] = l.pre[n + 1];
+        }
+        // Fluxes through faces a = 0..=n (face a between buffer cells a + 1 and a + 2).
+        match scheme {
+            AdvectionScheme::Donor => {
+                for a in 0..=n {
+                    let vf = l.vol[a];
+                    let dn = if vf > 0.0 { a + 1 } else { a + 2 };
+                    let mf = vf * l.rho[dn];
+                    l.mf[a] = mf;
+                    l.ef[a] = mf * l.e[dn];
+                }
+            }
+            AdvectionScheme::VanLeer => {
+                // Limited slopes of every cell that can be a donor (buffer 1..=n+2); the slope
+                // seen along a leftward flow is the negative of this one.
+                for b in 1..n + 3 {
+                    l.sr[b] = mc_slope(l.rho[b] - l.rho[b - 1], l.rho[b + 1] - l.rho[b]);
+                    l.se[b] = mc_slope(l.e[b] - l.e[b - 1], l.e[b + 1] - l.e[b]);
+                }
+                for a in 0..=n {
+                    let vf = l.vol[a];
+                    let (dn, sgn) = if vf > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
+                    let (r, pre) = (l.rho[dn], l.pre[dn]);
+                    let sigma = vf.abs() / pre;
+                    let mf = vf * (r + sgn * (1.0 - sigma) * l.sr[dn]);
+                    let sigma_m = mf.abs() / (r * pre);
+                    l.mf[a] = mf;
+                    l.ef[a] = mf * (l.e[dn] + sgn * (1.0 - sigma_m) * l.se[dn]);
+                }
+            }
+        }
+        for a in 0..n {
+            let m_pre = l.rho[a + 2] * l.pre[a + 2];
+            let m_post = m_pre + l.mf[a] - l.mf[a + 1];
+            l.e_new[a] = (l.e[a + 2] * m_pre + l.ef[a] - l.ef[a + 1]) / m_post;
+            l.rho_new[a] = m_post / l.post[a];
+            l.m_new[a] = m_post;
+        }
+    }
+}
+
+/// Monotonised-central limited slope (Van Leer 1977): 0 at extrema, else
+/// sign · min(2|Δ⁻|, 2|Δ⁺|, |Δ⁻ + Δ⁺|/2).
+#[inline]
+pub fn mc_slope(du: f64, dd: f64) -> f64 {
+    // Plain comparisons (no NaN handling of f64::min) and a select rather than an early return:
+    // this is the innermost operation of the Van Leer sweeps.
+    let min = |a: f64, b: f64| if a < b { a } else { b };
+    let m = min(min(2.0 * du.abs(), 2.0 * dd.abs()), 0.5 * (du + dd).abs());
+    if du * dd > 0.0 {
+        m.copysign(du)
+    } else {
+        0.0
+    }
+}
+
+impl Fluid {
+    /// Step 4: the whole remap (all sweeps), then wall conditions, the energy-conserving
+    /// correction when asked, ambient elements and the EOS.
+    pub fn advect(&mut self) {
+        let order = if self.steps % 2 == 0 { [0, 1, 2] } else { [2, 1, 0] };
+        if self.energy_conserving {
+            self.dke.fill(0.0);
+        }
+        for s in 0..3 {
+            let d = order[s];
+            if self.grid.is_trivial_axis(d, &self.bc) {
+                continue;
+            }
+            self.sweep_volumes(&order[s..]);
+            self.advect_cells(d);
+            self.advect_momentum(d);
+        }
+        self.apply_velocity_bcs(self.energy_conserving);
+        if self.energy_conserving {
+            self.return_kinetic_energy();
+        }
+        self.apply_ambient();
+        self.update_pressure();
+    }
+
+    /// `pre_vol` and `post_vol` of the sweep along `remaining[0]`, `remaining` being the axes not
+    /// yet swept.
+    // Kernels stay out of line so that profiles show each one's share of a step.
+    #[inline(never)]
+    fn sweep_volumes(&mut self, remaining: &[usize]) {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let vol = g.volume();
+        let d = remaining[0];
+        let [fx, fy, fz] = &self.vol_flux;
+        let has = [remaining.contains(&0), remaining.contains(&1), remaining.contains(&2)];
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    let fxl = i + (nx + 1) * (j + ny * k);
+                    let fyl = i + nx * (j + (ny + 1) * k);
+                    let net = [fx[fxl + 1] - fx[fxl], fy[fyl + nx] - fy[fyl], fz[el + nx * ny] - fz[el]];
+                    let mut pre = vol;
+                    for a in 0..3 {
+                        if has[a] {
+                            pre += net[a];
+                        }
+                    }
+                    self.pre_vol[el] = pre;
+                    self.post_vol[el] = pre - net[d];
+                }
+            }
+        }
+    }
+
+    /// Mass and energy sweep along `d`; stores the face mass fluxes in `mass_flux`.
+    #[inline(never)]
+    fn advect_cells(&mut self, d: usize) {
+        let g = &self.grid;
+        let n = g.n[d];
+        let (d1, d2) = if d == 0 {
+            (1, 2)
+        } else if d == 1 {
+            (0, 2)
+        } else {
+            (0, 1)
+        };
+        let sd = g.elem_stride(d);
+        let periodic = g.periodic[d];
+        let scheme = self.scheme;
+        let gas = self.gas;
+        let bc = (&self.bc[2 * d], &self.bc[2 * d + 1]);
+        // Sweeps along y and z take BLOCK neighbouring lines (consecutive i, which share cache
+        // lines) at a time: one line alone touches a new cache line per element, all mapping to
+        // the same cache set when the stride is a multiple of 4 kB (e.g. z on a 96³ grid).
+        let block = if d == 0 { 1 } else { BLOCK };
+        for t2 in 0..g.n[d2] {
+            let mut t1 = 0;
+            while t1 < g.n[d1] {
+                let nb = block.min(g.n[d1] - t1);
+                let mut ijk = [0; 3];
+                ijk[d1] = t1;
+                ijk[d2] = t2;
+                let e0 = g.elem(ijk[0], ijk[1], ijk[2]);
+                let f0 = g.face(d, ijk[0], ijk[1], ijk[2]);
+                let lines = &mut self.cell_lines[..nb];
+                // Gather with two ghosts on each side (line index a ↔ buffer a + 2); the lines
+                // of a block are at e0 + b (d1 is x whenever the block is wider than 1).
+                for a in 0..n {
+                    let el = e0 + a * sd;
+                    for (b, l) in lines.iter_mut().enumerate() {
+                        l.rho[a + 2] = self.rho[el + b];
+                        l.e[a + 2] = self.e[el + b];
+                        l.pre[a + 2] = self.pre_vol[el + b];
+                        l.post[a] = self.post_vol[el + b];
+                    }
+                }
+                for a in 0..=n {
+                    let f = f0 + a * sd;
+                    for (b, l) in lines.iter_mut().enumerate() {
+                        l.vol[a] = self.vol_flux[d][f + b];
+                    }
+                }
+                for l in lines.iter_mut() {
+                    l.remap(n, periodic, bc, gas, scheme);
+                }
+                for a in 0..n {
+                    let el = e0 + a * sd;
+                    for (b, l) in lines.iter().enumerate() {
+                        self.rho[el + b] = l.rho_new[a];
+                        self.e[el + b] = l.e_new[a];
+                        self.post_mass[el + b] = l.m_new[a];
+                    }
+                }
+                for a in 0..=n {
+                    let f = f0 + a * sd;
+                    for (b, l) in lines.iter().enumerate() {
+                        self.mass_flux[f + b] = l.mf[a];
+                    }
+                }
+                t1 += nb;
+            }
+        }
+    }
+
+    /// Nodal momentum sweep along `d` (after `advect_cells(d)`); also leaves the post-sweep
+    /// nodal masses in `mass` and, when energy-conserving, the kinetic energy lost in `dke`.
+    #[inline(never)]
+    fn advect_momentum(&mut self, d: usize) {
+        let g = &self.grid;
+        let n = g.n[d];
+        let nl = g.nn[d];
+        let (d1, d2) = if d == 0 {
+            (1, 2)
+        } else if d == 1 {
+            (0, 2)
+        } else {
+            (0, 1)
+        };
+        let sd = g.elem_stride(d);
+        let sn = g.node_stride(d);
+        let periodic = g.periodic[d];
+        let scheme = self.scheme;
+        let track = self.energy_conserving;
+        // As in `advect_cells`: along y and z, BLOCK neighbouring node lines (consecutive I) at once.
+        let block = if d == 0 { 1 } else { BLOCK };
+        for t2 in 0..g.nn[d2] {
+            let adj2 = g.adjacent_along(d2, t2);
+            let mut t1 = 0;
+            while t1 < g.nn[d1] {
+                let nb = block.min(g.nn[d1] - t1);
+                let lines = &mut self.mom_lines[..nb];
+                // The up to four element lines around each node line: face and element bases
+                // along d, with weight 1 (exists) or 0 (outside a non-periodic box).
+                let mut bases = [[(0usize, 0usize, 0.0f64); 4]; BLOCK];
+                for (b, base) in bases.iter_mut().enumerate().take(nb) {
+                    let adj1 = g.adjacent_along(d1, t1 + b);
+                    let mut k = 0;
+                    for &(e1, w1) in &adj1 {
+                        for &(e2, w2) in &adj2 {
+                            let mut ijk = [0; 3];
+                            ijk[d1] = e1;
+                            ijk[d2] = e2;
+                            base[k] = (g.face(d, ijk[0], ijk[1], ijk[2]), g.elem(ijk[0], ijk[1], ijk[2]), w1 * w2);
+                            k += 1;
+                        }
+                    }
+                }
+                // Transverse sums of face mass fluxes (s) and post-sweep element masses (t).
+                for a in 0..=n {
+                    for (l, base) in lines.iter_mut().zip(&bases) {
+                        let mut sum = 0.0;
+                        for &(f, _, w) in base {
+                            sum += w * self.mass_flux[f + a * sd];
+                        }
+                        l.s[a] = sum;
+                    }
+                }
+                for a in 0..n {
+                    for (l, base) in lines.iter_mut().zip(&bases) {
+                        let mut sum = 0.0;
+                        for &(_, e, w) in base {
+                            sum += w * self.post_mass[e + a * sd];
+                        }
+                        l.t[a] = sum;
+                    }
+                }
+                let mut ijk = [0; 3];
+                ijk[d1] = t1;
+                ijk[d2] = t2;
+                let n0 = g.node(ijk[0], ijk[1], ijk[2]);
+                // Gather velocities (buffer index a + 2 ↔ node a); node lines of a block are at
+                // n0 + b (d1 is x whenever the block is wider than 1).
+                for a in 0..nl {
+                    let node = n0 + a * sn;
+                    for (b, l) in lines.iter_mut().enumerate() {
+                        for c in 0..3 {
+                            l.vel[c][a + 2] = self.v[c][node + b];
+                        }
+                    }
+                }
+                for l in lines.iter_mut() {
+                    l.remap(n, nl, periodic, scheme);
+                }
+                for a in 0..nl {
+                    let node = n0 + a * sn;
+                    for (b, l) in lines.iter().enumerate() {
+                        for c in 0..3 {
+                            self.v[c][node + b] = l.vnew[c][a];
+                        }
+                        self.mass[node + b] = l.mpost[a];
+                        if track {
+                            self.dke[node + b] += l.dk[a];
+                        }
+                    }
+                }
+                t1 += nb;
+            }
+        }
+    }
+
+    /// Gives the kinetic energy lost by the momentum remap (`dke`, per node) back to the elements
+    /// as internal energy, each element slot of a node receiving its share of the nodal mass:
+    /// Δe_E = Σ_a dke_a / (8 m_a).
+    fn return_kinetic_energy(&mut self) {
+        for el in 0..self.grid.num_elements() {
+            let nodes = self.grid.element_nodes(el);
+            let mut add = 0.0;
+            for n in nodes {
+                add += self.dke[n] / self.mass[n];
+            }
+            self.e[el] += 0.125 * add;
+        }
+    }
+}

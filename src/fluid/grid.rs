@@ -1,0 +1,215 @@
+//! The fixed Cartesian grid of 8-node hexahedra.
+//!
+//! Contract:
+//! - Elements `(i, j, k)`, `0 <= i < nx` etc., are numbered `e = i + nx (j + ny k)` (x fastest).
+//! - Nodes `(I, J, K)` are numbered `n = I + nnx (J + nny K)`. Along a non-periodic axis there are
+//!   `n + 1` node planes; along a periodic axis only `n` (node plane `n` *is* node plane 0), so the
+//!   assembly of forces and masses wraps by itself and no ghost nodes are needed.
+//! - Local node order of a hexahedron (also VTK_HEXAHEDRON's): 0 = (0,0,0), 1 = (1,0,0),
+//!   2 = (1,1,0), 3 = (0,1,0), 4 = (0,0,1), 5 = (1,0,1), 6 = (1,1,1), 7 = (0,1,1), offsets in
+//!   (x, y, z). `SIGN[d][a]` is the sign ±1 of local node `a` along axis `d`.
+//! - Faces normal to axis `d` are numbered per element line: face `a` (`0 <= a <= n_d`) of line
+//!   `(j, k)` separates elements `a − 1` and `a`; every line stores `n_d + 1` faces even when the
+//!   axis is periodic (face `n_d` then repeats face 0).
+//! - Isoparametric coordinates ξ ∈ [−1, 1]³, with ξ = −1 on the element's low face.
+
+/// Sign of each local node along each axis.
+pub const SIGN: [[f64; 8]; 3] = [
+    [-1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0],
+    [-1.0, -1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0],
+];
+
+/// Offsets (0 or 1) of each local node along each axis.
+pub const OFFSET: [[usize; 3]; 8] =
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
+
+/// Trilinear shape functions N_a(ξ) = (1 + s_x ξ)(1 + s_y η)(1 + s_z ζ)/8 of the 8 nodes.
+pub fn shape_functions(xi: [f64; 3]) -> [f64; 8] {
+    let mut n = [0.0; 8];
+    for (a, na) in n.iter_mut().enumerate() {
+        *na = 0.125 * (1.0 + SIGN[0][a] * xi[0]) * (1.0 + SIGN[1][a] * xi[1]) * (1.0 + SIGN[2][a] * xi[2]);
+    }
+    n
+}
+
+/// The grid: geometry, counts and index arithmetic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Lowest corner [m].
+    pub origin: [f64; 3],
+    /// Element edge lengths per axis [m].
+    pub h: [f64; 3],
+    /// Elements per axis.
+    pub n: [usize; 3],
+    /// Periodic axes.
+    pub periodic: [bool; 3],
+    /// Distinct node planes per axis (`n` if periodic, else `n + 1`).
+    pub nn: [usize; 3],
+    /// `plane[d][a]`: contribution of node plane `a` (`0 <= a <= n_d`, wrapped) to a node index,
+    /// so that node `(I, J, K)` is `plane[0][I] + plane[1][J] + plane[2][K]`.
+    pub plane: [Vec<usize>; 3],
+}
+
+impl Grid {
+    /// A grid of `n` elements per axis on `[origin, origin + lengths]`.
+    pub fn new(origin: [f64; 3], lengths: [f64; 3], n: [usize; 3], periodic: [bool; 3]) -> Self {
+        let h = [lengths[0] / n[0] as f64, lengths[1] / n[1] as f64, lengths[2] / n[2] as f64];
+        let nn = [0, 1, 2].map(|d| if periodic[d] { n[d] } else { n[d] + 1 });
+        let stride = [1, nn[0], nn[0] * nn[1]];
+        let plane = [0, 1, 2].map(|d| (0..=n[d]).map(|a| (a % nn[d]) * stride[d]).collect());
+        Self { origin, h, n, periodic, nn, plane }
+    }
+
+    /// Number of elements.
+    pub fn num_elements(&self) -> usize {
+        self.n[0] * self.n[1] * self.n[2]
+    }
+
+    /// Number of distinct nodes.
+    pub fn num_nodes(&self) -> usize {
+        self.nn[0] * self.nn[1] * self.nn[2]
+    }
+
+    /// Volume of every element [m³].
+    pub fn volume(&self) -> f64 {
+        self.h[0] * self.h[1] * self.h[2]
+    }
+
+    /// Area of a face normal to axis `d` [m²].
+    pub fn face_area(&self, d: usize) -> f64 {
+        self.volume() / self.h[d]
+    }
+
+    /// Element index of `(i, j, k)`.
+    #[inline]
+    pub fn elem(&self, i: usize, j: usize, k: usize) -> usize {
+        i + self.n[0] * (j + self.n[1] * k)
+    }
+
+    /// `(i, j, k)` of element `e`.
+    pub fn elem_ijk(&self, e: usize) -> [usize; 3] {
+        [e % self.n[0], (e / self.n[0]) % self.n[1], e / (self.n[0] * self.n[1])]
+    }
+
+    /// Node index of node plane indices `(I, J, K)`, wrapping periodic axes (`I = n` is `I = 0`).
+    #[inline]
+    pub fn node(&self, i: usize, j: usize, k: usize) -> usize {
+        let w = |a: usize, d: usize| if a >= self.nn[d] { a - self.nn[d] } else { a };
+        w(i, 0) + self.nn[0] * (w(j, 1) + self.nn[1] * w(k, 2))
+    }
+
+    /// `(I, J, K)` of node `n`.
+    pub fn node_ijk(&self, n: usize) -> [usize; 3] {
+        [n % self.nn[0], (n / self.nn[0]) % self.nn[1], n / (self.nn[0] * self.nn[1])]
+    }
+
+    /// The 8 nodes of element `e` in local order (see the module header).
+    pub fn element_nodes(&self, e: usize) -> [usize; 8] {
+        let [i, j, k] = self.elem_ijk(e);
+        OFFSET.map(|o| self.plane[0][i + o[0]] + self.plane[1][j + o[1]] + self.plane[2][k + o[2]])
+    }
+
+    /// Centre of element `e` [m].
+    pub fn element_centre(&self, e: usize) -> [f64; 3] {
+        let ijk = self.elem_ijk(e);
+        [0, 1, 2].map(|d| self.origin[d] + (ijk[d] as f64 + 0.5) * self.h[d])
+    }
+
+    /// Position of node `n` [m] (on a periodic axis, the low copy of the node).
+    pub fn node_position(&self, n: usize) -> [f64; 3] {
+        let ijk = self.node_ijk(n);
+        [0, 1, 2].map(|d| self.origin[d] + ijk[d] as f64 * self.h[d])
+    }
+
+    /// The element containing point `x` and the point's isoparametric coordinates in it.
+    /// Periodic axes wrap `x` into the box; `None` outside a non-periodic axis. Points on an
+    /// interior face belong to the element above it.
+    pub fn locate(&self, x: [f64; 3]) -> Option<(usize, [f64; 3])> {
+        let mut ijk = [0usize; 3];
+        let mut xi = [0.0; 3];
+        for d in 0..3 {
+            let len = self.h[d] * self.n[d] as f64;
+            let mut s = (x[d] - self.origin[d]) / self.h[d];
+            if self.periodic[d] {
+                s = (x[d] - self.origin[d]).rem_euclid(len) / self.h[d];
+            } else if !(s >= 0.0 && s <= self.n[d] as f64) {
+                return None;
+            }
+            let i = (s.floor() as usize).min(self.n[d] - 1);
+            ijk[d] = i;
+            xi[d] = 2.0 * (s - i as f64) - 1.0;
+        }
+        Some((self.elem(ijk[0], ijk[1], ijk[2]), xi))
+    }
+
+    /// Index of face `(i, j, k)` normal to axis `d` (`ijk[d]` from 0 to `n_d`) in the face arrays
+    /// of that axis (element numbering with `n_d + 1` along `d`).
+    #[inline]
+    pub fn face(&self, d: usize, i: usize, j: usize, k: usize) -> usize {
+        let mut n = self.n;
+        n[d] += 1;
+        i + n[0] * (j + n[1] * k)
+    }
+
+    /// Stride of element (and face) indices along axis `d`.
+    #[inline]
+    pub fn elem_stride(&self, d: usize) -> usize {
+        [1, self.n[0], self.n[0] * self.n[1]][d]
+    }
+
+    /// Stride of node indices along axis `d`.
+    #[inline]
+    pub fn node_stride(&self, d: usize) -> usize {
+        [1, self.nn[0], self.nn[0] * self.nn[1]][d]
+    }
+
+    /// True when nothing can vary along axis `d`: one element and periodic or walls on both
+    /// sides (the axis of a 1D or 2D problem).
+    pub fn is_trivial_axis(&self, d: usize, bc: &[super::BoundarySpec; 6]) -> bool {
+        use super::BoundarySpec::{Periodic, Wall};
+        self.n[d] == 1 && matches!((&bc[2 * d], &bc[2 * d + 1]), (Periodic, Periodic) | (Wall, Wall))
+    }
+
+    /// Node-to-element adjacency along axis `d`: for node plane `a`, the element indices along
+    /// `d` on its two sides (low, high) with weights 1 (exists) or 0 (outside the box).
+    pub fn adjacent_along(&self, d: usize, a: usize) -> [(usize, f64); 2] {
+        let n = self.n[d];
+        if self.periodic[d] {
+            [((a + n - 1) % n, 1.0), (a % n, 1.0)]
+        } else {
+            let lo = if a >= 1 { (a - 1, 1.0) } else { (0, 0.0) };
+            let hi = if a < n { (a, 1.0) } else { (n - 1, 0.0) };
+            [lo, hi]
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shape_functions_partition_unity_and_interpolate_nodes() {
+        let n = shape_functions([0.3, -0.7, 0.1]);
+        assert!((n.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        for a in 0..8 {
+            let xi = [SIGN[0][a], SIGN[1][a], SIGN[2][a]];
+            let n = shape_functions(xi);
+            for (b, nb) in n.iter().enumerate() {
+                assert_eq!(*nb, if a == b { 1.0 } else { 0.0 });
+            }
+        }
+    }
+
+    #[test]
+    fn locate_and_wrap() {
+        let g = Grid::new([0.0; 3], [1.0, 2.0, 3.0], [4, 2, 3], [true, false, false]);
+        let (e, xi) = g.locate([1.1, 0.5, 2.9]).unwrap();
+        assert_eq!(g.elem_ijk(e), [0, 0, 2]);
+        assert!((xi[0] - (2.0 * 0.4 - 1.0)).abs() < 1e-12);
+        assert!(g.locate([0.5, -0.1, 0.0]).is_none());
+        assert_eq!(g.nn, [4, 3, 4]);
+        assert_eq!(g.node(4, 0, 0), g.node(0, 0, 0));
+    }
+}

@@ -1,0 +1,298 @@
+//! Lagrangian phase (Eq 8–11): forces, central-difference velocity update, density and energy.
+//!
+//! Contract:
+//! - In: ρ, e, p at element centres (time n), v at nodes (time n), external nodal forces.
+//! - Forces (Eq 8, one-point quadrature): F_a = V S ∇N_a with S = (p^{n+½} + q) I − τ(vⁿ), plus
+//!   the Flanagan–Belytschko viscous hourglass force −a_h Σ_α Γ_αa h_α, a_h = Q_hg ρ V^{2/3} c / 4,
+//!   h_α = Σ_a Γ_αa v_a. Sign: a force on a node is positive along +axis.
+//! - p^{n+½} comes from a predictor (as CloverLeaf): ρ and e advanced over Δt/2 with vⁿ.
+//! - v^{n+1} = vⁿ + Δt F / m (explicit central difference for the split step).
+//! - Fixed-grid form of Eq 10–11: the Lagrangian volume is V_L = V + Σ_faces Δt A v̄·n with
+//!   v̄ = (vⁿ + v^{n+1})/2 averaged over the 4 face nodes; J = V_L / V and ρ_L = ρ₀ / J.
+//!   This is the exact volume of the moved box to first order in Δt ∇v and, above all, exactly
+//!   the volume the advection phase remaps through the fixed faces.
+//! - Eq 9: m Δe = −(p^{n+½} + q) ΔV + Δt V τ:∇v̄ + Δt Σ_α a_h h_α(vⁿ)·h_α(v̄) (+ source). The
+//!   forces' work Σ F·v̄ Δt is exactly the opposite, so the phase conserves total energy.
+//! - Body sources act on the moving material: they are evaluated at t + Δt/2 at the point the
+//!   node (element centre) has reached then, x + v Δt/2. Evaluating them at the fixed grid point
+//!   instead makes the split scheme first order (seen in the manufactured-solution test).
+
+use super::stress::{
+    artificial_viscosity, from_sign_coefficients, sign_sums, viscosity_length, viscous_power, viscous_stress,
+};
+
+/// Index in the `sign_sums` patterns of the hourglass base vectors Γ₁…Γ₄ of `stress::HOURGLASS`.
+const HG_PATTERN: [usize; 4] = [6, 5, 3, 7];
+use super::{Fluid, Source};
+
+impl Fluid {
+    /// Step 1: nodal masses and internal forces (Eq 5, 8, q, hourglass) from the state at time n;
+    /// predictor pressure p^{n+½}. Energy sources enter the predictor.
+    pub fn lagrange_forces(&mut self, dt: f64, source: Option<&dyn Source>) {
+        let g = &self.grid;
+        let vol = g.volume();
+        let v8 = 0.125 * vol;
+        let aq = [0.25 * g.face_area(0), 0.25 * g.face_area(1), 0.25 * g.face_area(2)];
+        let inv4h = [0.25 / g.h[0], 0.25 / g.h[1], 0.25 / g.h[2]];
+        let h = g.h;
+        let gamma = self.gas.gamma;
+        let t_half = self.time + 0.5 * dt;
+        let (mu, c_lin, c_quad, c_hg) = (self.mu, self.c_lin, self.c_quad, self.c_hg);
+        let hg_scale = 0.25 * c_hg * vol.powf(2.0 / 3.0);
+        let [nx, ny, nz] = g.n;
+        let [px, py, pz] = &g.plane;
+        self.force.fill([0.0; 4]);
+        self.t_bc = self.time + dt;
+        let fm = &mut self.force;
+        let [vx, vy, vz] = &self.v;
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    let nodes = [
+                        px[i] + py[j] + pz[k],
+                        px[i + 1] + py[j] + pz[k],
+                        px[i + 1] + py[j + 1] + pz[k],
+                        px[i] + py[j + 1] + pz[k],
+                        px[i] + py[j] + pz[k + 1],
+                        px[i + 1] + py[j] + pz[k + 1],
+                        px[i + 1] + py[j + 1] + pz[k + 1],
+                        px[i] + py[j + 1] + pz[k + 1],
+                    ];
+                    let mut vl = [[0.0; 8]; 3];
+                    for a in 0..8 {
+                        vl[0][a] = vx[nodes[a]];
+                        vl[1][a] = vy[nodes[a]];
+                        vl[2][a] = vz[nodes[a]];
+                    }
+                    // All sign-pattern sums at once: gradient (patterns x, y, z) and hourglass.
+                    let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
+                    let mut l = [[0.0; 3]; 3];
+                    for c in 0..3 {
+                        for d in 0..3 {
+                            l[c][d] = t[c][1 << d] * inv4h[d];
+                        }
+                    }
+                    let div = l[0][0] + l[1][1] + l[2][2];
+                    let rho = self.rho[el];
+                    let p = self.p[el];
+                    let cs = self.gas.sound_speed(rho, p);
+                    let q = artificial_viscosity(rho, cs, div, viscosity_length(&l, h), c_lin, c_quad);
+                    // Predictor over Δt/2 with vⁿ: ρ^{n+½} V^{n+½} = ρ V, Eq 9 with p + q.
+                    let m = rho * vol;
+                    let dv_half = 0.5 * dt * vol * div;
+                    let mut e_half = self.e[el] - (p + q) * dv_half / m;
+                    if let Some(s) = source {
+                        e_half += 0.5 * dt * s.energy(g.element_centre(el), t_half) / rho;
+                    }
+                    let p_half = (gamma - 1.0) * (m / (vol + dv_half)) * e_half;
+                    self.q[el] = q;
+                    self.p_half[el] = p_half;
+                    // S = (p + q) I − τ; w_cd = S_cd A_d / 4; F_a,c = Σ_d w_cd s_da.
+                    let pq = p_half + q;
+                    let mut w = [[pq * aq[0], 0.0, 0.0], [0.0, pq * aq[1], 0.0], [0.0, 0.0, pq * aq[2]]];
+                    if mu > 0.0 {
+                        let tau = viscous_stress(mu, &l);
+                        self.tau[el] = tau;
+                        let t = [[tau[0], tau[3], tau[5]], [tau[3], tau[1], tau[4]], [tau[5], tau[4], tau[2]]];
+                        for c in 0..3 {
+                            for d in 0..3 {
+                                w[c][d] -= t[c][d] * aq[d];
+                            }
+                        }
+                    }
+                    let mut hh = [0.0; 12];
+                    if c_hg > 0.0 {
+                        let ah = hg_scale * rho * cs;
+                        for al in 0..4 {
+                            for c in 0..3 {
+                                hh[3 * al + c] = ah * t[c][HG_PATTERN[al]];
+                            }
+                        }
+                        self.hg[el] = hh;
+                    }
+                    // F_a,c = Σ_d w_cd s_da − Σ_α hh_αc Γ_αa, as pattern coefficients.
+                    let mut f = [[0.0; 8]; 3];
+                    for c in 0..3 {
+                        let coef = [0.0, w[c][0], w[c][1], -hh[6 + c], w[c][2], -hh[3 + c], -hh[c], -hh[9 + c]];
+                        f[c] = from_sign_coefficients(&coef);
+                    }
+                    let me = rho * v8;
+                    for a in 0..8 {
+                        let t = &mut fm[nodes[a]];
+                        t[0] += f[0][a];
+                        t[1] += f[1][a];
+                        t[2] += f[2][a];
+                        t[3] += me;
+                    }
+                }
+            }
+        }
+        for (m, fm) in self.mass.iter_mut().zip(&self.force) {
+            *m = fm[3];
+        }
+    }
+
+    /// Step 2: external, outflow-traction and source forces; v^{n+1} = vⁿ + Δt F / m (Eq 8);
+    /// velocity boundary conditions (Eq 6, walls); v̄ = (vⁿ + v^{n+1})/2. Clears the external
+    /// force buffer.
+    pub fn lagrange_velocities(&mut self, dt: f64, source: Option<&dyn Source>) {
+        for &(n, f) in &self.outflow_force {
+            for c in 0..3 {
+                self.force[n][c] += f[c];
+            }
+        }
+        if let Some(s) = source {
+            let t_half = self.time + 0.5 * dt;
+            for n in 0..self.grid.num_nodes() {
+                // The material point at t + Δt/2 (the Lagrangian mesh moves with the gas).
+                let x0 = self.grid.node_position(n);
+                let x = [0, 1, 2].map(|c| x0[c] + 0.5 * dt * self.v[c][n]);
+                let f = s.momentum(x, t_half);
+                for c in 0..3 {
+                    self.force[n][c] += f[c] * self.node_vol[n];
+                }
+            }
+        }
+        for c in 0..3 {
+            let (v, v0, ext) = (&mut self.v[c], &mut self.v0[c], &mut self.ext[c]);
+            for n in 0..v.len() {
+                let fm = &self.force[n];
+                v0[n] = v[n];
+                v[n] += dt * (fm[c] + ext[n]) / fm[3];
+                ext[n] = 0.0;
+            }
+        }
+        self.apply_velocity_bcs(false);
+        for c in 0..3 {
+            for ((vb, &a), &b) in self.vbar[c].iter_mut().zip(&self.v0[c]).zip(&self.v[c]) {
+                *vb = 0.5 * (a + b);
+            }
+        }
+    }
+
+    /// Step 3: volume swept through every fixed face, Δt A v̄·n (the Eulerian simplification), then
+    /// ρ_L = ρ V / V_L (Eq 10–11) and e_L from Eq 9.
+    pub fn lagrange_volumes(&mut self, dt: f64, source: Option<&dyn Source>) {
+        self.face_volume_fluxes(dt);
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let vol = g.volume();
+        let inv4h = [0.25 / g.h[0], 0.25 / g.h[1], 0.25 / g.h[2]];
+        let t_half = self.time + 0.5 * dt;
+        let [px, py, pz] = &g.plane;
+        let [fxv, fyv, fzv] = &self.vol_flux;
+        let need_grad = self.mu > 0.0 || self.c_hg > 0.0;
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    let fxl = i + (nx + 1) * (j + ny * k);
+                    let fyl = i + nx * (j + (ny + 1) * k);
+                    let net = (fxv[fxl + 1] - fxv[fxl]) + (fyv[fyl + nx] - fyv[fyl]) + (fzv[el + nx * ny] - fzv[el]);
+                    let mut work = -(self.p_half[el] + self.q[el]) * net;
+                    if need_grad {
+                        let nodes = [
+                            px[i] + py[j] + pz[k],
+                            px[i + 1] + py[j] + pz[k],
+                            px[i + 1] + py[j + 1] + pz[k],
+                            px[i] + py[j + 1] + pz[k],
+                            px[i] + py[j] + pz[k + 1],
+                            px[i + 1] + py[j] + pz[k + 1],
+                            px[i + 1] + py[j + 1] + pz[k + 1],
+                            px[i] + py[j + 1] + pz[k + 1],
+                        ];
+                        let mut vl = [[0.0; 8]; 3];
+                        for a in 0..8 {
+                            for c in 0..3 {
+                                vl[c][a] = self.vbar[c][nodes[a]];
+                            }
+                        }
+                        let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
+                        if self.mu > 0.0 {
+                            let mut l = [[0.0; 3]; 3];
+                            for c in 0..3 {
+                                for d in 0..3 {
+                                    l[c][d] = t[c][1 << d] * inv4h[d];
+                                }
+                            }
+                            work += dt * vol * viscous_power(&self.tau[el], &l);
+                        }
+                        if self.c_hg > 0.0 {
+                            let hh = &self.hg[el];
+                            let mut wh = 0.0;
+                            for al in 0..4 {
+                                for c in 0..3 {
+                                    wh += hh[3 * al + c] * t[c][HG_PATTERN[al]];
+                                }
+                            }
+                            work += dt * wh;
+                        }
+                    }
+                    if let Some(s) = source {
+                        // Evaluated where the element's material is at t + Δt/2.
+                        let nodes = g.element_nodes(el);
+                        let x0 = g.element_centre(el);
+                        let x = [0, 1, 2].map(|c| {
+                            let vb: f64 = nodes.iter().map(|&n| self.vbar[c][n]).sum();
+                            x0[c] + 0.5 * dt * 0.125 * vb
+                        });
+                        work += dt * vol * s.energy(x, t_half);
+                    }
+                    let m = self.rho[el] * vol;
+                    self.e[el] += work / m;
+                    self.rho[el] = m / (vol + net);
+                }
+            }
+        }
+    }
+
+    /// Volume Δt A v̄_d (average of the 4 face nodes) swept through every face of every axis.
+    fn face_volume_fluxes(&mut self, dt: f64) {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let [px, py, pz] = &g.plane;
+        let s = [0, 1, 2].map(|d| 0.25 * dt * g.face_area(d));
+        let [ux, uy, uz] = &self.vbar;
+        let [fx, fy, fz] = &mut self.vol_flux;
+        let mut f = 0;
+        for k in 0..nz {
+            for j in 0..ny {
+                for a in 0..=nx {
+                    let n = px[a] + py[j] + pz[k];
+                    let n1 = px[a] + py[j + 1] + pz[k];
+                    let n2 = px[a] + py[j] + pz[k + 1];
+                    let n3 = px[a] + py[j + 1] + pz[k + 1];
+                    fx[f] = s[0] * (ux[n] + ux[n1] + ux[n2] + ux[n3]);
+                    f += 1;
+                }
+            }
+        }
+        f = 0;
+        for k in 0..nz {
+            for a in 0..=ny {
+                for i in 0..nx {
+                    let n = px[i] + py[a] + pz[k];
+                    let n1 = px[i + 1] + py[a] + pz[k];
+                    let n2 = px[i] + py[a] + pz[k + 1];
+                    let n3 = px[i + 1] + py[a] + pz[k + 1];
+                    fy[f] = s[1] * (uy[n] + uy[n1] + uy[n2] + uy[n3]);
+                    f += 1;
+                }
+            }
+        }
+        f = 0;
+        for a in 0..=nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let n = px[i] + py[j] + pz[a];
+                    let n1 = px[i + 1] + py[j] + pz[a];
+                    let n2 = px[i] + py[j + 1] + pz[a];
+                    let n3 = px[i + 1] + py[j + 1] + pz[a];
+                    fz[f] = s[2] * (uz[n] + uz[n1] + uz[n2] + uz[n3]);
+                    f += 1;
+                }
+            }
+        }
+    }
+}

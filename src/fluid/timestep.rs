@@ -1,0 +1,109 @@
+//! Stable time step of the fluid: acoustic + flow CFL and the viscous limit.
+//!
+//! Per element, along every axis d that can carry a wave (see `Grid::is_trivial_axis`):
+//! Δt_d = h_d / (Q_d + √(Q_d² + c²) + max_a |v_d,a|), max over the element's nodes, with
+//! Q_d = C_l c + C_q² l |div v| (in compression) + 2ν/h_d. This is LS-DYNA's form of the
+//! critical step of a damped explicit element, Δt ≤ (2/ω)(√(1 + ξ²) − ξ): the artificial
+//! viscosity and the Newtonian viscosity of Eq 5 both damp, and the longitudinal stress 2μ ∂u/∂x
+//! of Eq 5 acts like a linear viscosity with Q = 2ν/h. Without sound (c → 0) it gives the explicit
+//! diffusion limit h²/(4ν), the inverse of the largest eigenvalue 8ν/h² of the one-point
+//! hexahedron's viscous operator over 2. Named limit: `Flow` when the flow speed exceeds the
+//! sound-plus-viscosity term, `Viscous` when 2ν/h_d exceeds c and the artificial-viscosity term,
+//! else `Acoustic`. The returned Δt is the raw limit: the run multiplies it by its safety factor.
+
+use super::stress::{velocity_gradient, viscosity_length};
+use super::Fluid;
+
+/// Which limit sets the stable time step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StableLimit {
+    /// Sound (plus artificial viscosity) crossing an element.
+    Acoustic,
+    /// Flow crossing an element faster than sound (advection CFL).
+    Flow,
+    /// Explicit viscous diffusion.
+    Viscous,
+}
+
+impl std::fmt::Display for StableLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StableLimit::Acoustic => "acoustic CFL",
+            StableLimit::Flow => "flow CFL",
+            StableLimit::Viscous => "viscous limit",
+        })
+    }
+}
+
+/// The fluid's stable time step and where it comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StableDt {
+    /// Largest stable Δt [s] (before any safety factor); `inf` if nothing limits it.
+    pub dt: f64,
+    /// The limit that sets it.
+    pub limit: StableLimit,
+    /// The element that sets it.
+    pub element: usize,
+}
+
+impl Fluid {
+    /// The stable time step of the current state.
+    pub fn stable_dt(&self) -> StableDt {
+        let g = &self.grid;
+        let active = [0, 1, 2].map(|d| !g.is_trivial_axis(d, &self.bc));
+        let inv4h = [0.25 / g.h[0], 0.25 / g.h[1], 0.25 / g.h[2]];
+        let mut best = StableDt { dt: f64::INFINITY, limit: StableLimit::Acoustic, element: 0 };
+        let [nx, ny, _] = g.n;
+        let [px, py, pz] = &g.plane;
+        for el in 0..g.num_elements() {
+            let (i, j, k) = (el % nx, (el / nx) % ny, el / (nx * ny));
+            let nodes = [
+                px[i] + py[j] + pz[k],
+                px[i + 1] + py[j] + pz[k],
+                px[i + 1] + py[j + 1] + pz[k],
+                px[i] + py[j + 1] + pz[k],
+                px[i] + py[j] + pz[k + 1],
+                px[i + 1] + py[j] + pz[k + 1],
+                px[i + 1] + py[j + 1] + pz[k + 1],
+                px[i] + py[j + 1] + pz[k + 1],
+            ];
+            let mut vl = [[0.0; 8]; 3];
+            for a in 0..8 {
+                for c in 0..3 {
+                    vl[c][a] = self.v[c][nodes[a]];
+                }
+            }
+            let l = velocity_gradient(&vl, inv4h);
+            let div = l[0][0] + l[1][1] + l[2][2];
+            let rho = self.rho[el];
+            let cs = self.gas.sound_speed(rho, self.p[el]);
+            let q = if div < 0.0 {
+                self.c_lin * cs + self.c_quad * self.c_quad * viscosity_length(&l, g.h) * (-div)
+            } else {
+                0.0
+            };
+            let nu = self.mu / rho;
+            for d in 0..3 {
+                if !active[d] {
+                    continue;
+                }
+                let qv = 2.0 * nu / g.h[d];
+                let qd = q + qv;
+                let c_eff = qd + (qd * qd + cs * cs).sqrt();
+                let vmax = vl[d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let dt = g.h[d] / (c_eff + vmax);
+                if dt < best.dt {
+                    let limit = if vmax > c_eff {
+                        StableLimit::Flow
+                    } else if qv > cs && qv > q {
+                        StableLimit::Viscous
+                    } else {
+                        StableLimit::Acoustic
+                    };
+                    best = StableDt { dt, limit, element: el };
+                }
+            }
+        }
+        best
+    }
+}
