@@ -3,7 +3,8 @@
 //! Contract. Each coupled structure node `s` (the slave) is paired with a master point: the fluid
 //! particle at the same place, inside a fluid element, with velocity and mass interpolated from the
 //! element's 8 nodes by the trilinear shape functions `Nᵢ`. Per step, before either side updates
-//! its velocities, with the latest velocities (tⁿ⁻½) and positions (tⁿ):
+//! its velocities, with the positions at tⁿ and the latest velocities of each side (the shell's
+//! half-step velocities, the fluid's nodal velocities after its last remap):
 //! 1. v_rel = v_s − Σ Nᵢ vᵢ, and the penetration of Eq 18, d ← d + v_rel Δt;
 //! 2. the pair is active when `n_s · d < 0` (the paper's rule; the fluid has overtaken the fabric
 //!    along n_s) or always (the two-sided variant), see [`Sides`];
@@ -32,7 +33,7 @@ use nalgebra::Vector3;
 pub trait Medium {
     /// The nodes and shape-function weights Nᵢ of the fluid element holding `x`; None outside.
     fn master(&self, x: &Vector3<f64>) -> Option<([usize; 8], [f64; 8])>;
-    /// Latest velocity of a fluid node (tⁿ⁻½ at the start of a step) [m/s].
+    /// Latest velocity of a fluid node (after the last step's remap) [m/s].
     fn velocity(&self, node: usize) -> Vector3<f64>;
     /// Lumped mass of a fluid node [kg].
     fn mass(&self, node: usize) -> f64;

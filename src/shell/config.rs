@@ -217,14 +217,7 @@ impl ShellSpec {
         s.pressure = self.pressure;
         s.v.iter_mut().for_each(|v| *v = Vector3::from(self.velocity));
         for (k, f) in self.fix.iter().enumerate() {
-            let nodes = select(&s.mesh, &f.nodes);
-            if nodes.is_empty() {
-                return Err(FieldError::new(
-                    format!("{path}.fix[{k}]"),
-                    "a selection with no node",
-                    "a selection that holds nodes",
-                ));
-            }
+            let nodes = select_some(&s.mesh, &f.nodes, || format!("{path}.fix[{k}]"))?;
             let fix: Fixity = match f.dofs {
                 Dofs::Clamped => CLAMPED,
                 Dofs::Pinned => PINNED,
@@ -243,14 +236,7 @@ impl ShellSpec {
             }
         }
         for (k, f) in self.force.iter().enumerate() {
-            let nodes = select(&s.mesh, &f.nodes);
-            if nodes.is_empty() {
-                return Err(FieldError::new(
-                    format!("{path}.force[{k}]"),
-                    "a selection with no node",
-                    "a selection that holds nodes",
-                ));
-            }
+            let nodes = select_some(&s.mesh, &f.nodes, || format!("{path}.force[{k}]"))?;
             let share = Vector3::from(f.total) / nodes.len() as f64;
             for n in nodes {
                 s.nodal_force[n] += share;
@@ -258,6 +244,15 @@ impl ShellSpec {
         }
         Ok(s)
     }
+}
+
+/// The nodes of a selection, refused when it holds none (`path` names it in the message).
+fn select_some(mesh: &Mesh, s: &Selection, path: impl Fn() -> String) -> Result<Vec<usize>, FieldError> {
+    let nodes = select(mesh, s);
+    if nodes.is_empty() {
+        return Err(FieldError::new(path(), "a selection with no node", "a selection that holds nodes"));
+    }
+    Ok(nodes)
 }
 
 /// The nodes of a selection; a box is widened by 1e-9 of the mesh size to catch nodes on its faces.
