@@ -1,5 +1,6 @@
 //! The `porous-fsi` command line. Exit codes: 0 success, 1 verification beyond tolerance,
-//! 2 bad input (scene, file, argument), 3 a run that went unstable (outputs up to then are kept).
+//! 2 bad input (scene, file, argument), 3 a run that went unstable (outputs up to then are kept),
+//! 4 an output that could not be written.
 
 use clap::{Parser, Subcommand};
 use porous_fsi::error::Error;
@@ -18,7 +19,8 @@ Examples:
   porous-fsi golden sheet_decay
       Regenerates fixtures/golden/sheet_decay/ from fixtures/scenes/sheet_decay.toml (on purpose only).
 
-Exit codes: 0 success, 1 beyond tolerance, 2 bad input, 3 run went unstable (outputs kept).";
+Exit codes: 0 success, 1 beyond tolerance, 2 bad input, 3 run went unstable (outputs kept),
+4 an output could not be written.";
 
 #[derive(Parser)]
 #[command(name = "porous-fsi", version, about = "Porous Euler-Lagrange fluid-structure interaction for parachutes", after_help = EXAMPLES)]
@@ -91,12 +93,11 @@ fn main() -> ExitCode {
     };
     result.unwrap_or_else(|e| {
         eprintln!("error: {e}");
-        ExitCode::from(if e.is_input() {
-            2
-        } else if matches!(e, Error::Unstable { .. }) {
-            3
-        } else {
-            1
+        ExitCode::from(match e {
+            _ if e.is_input() => 2,
+            Error::Unstable { .. } => 3,
+            Error::Write { .. } => 4,
+            _ => 1,
         })
     })
 }

@@ -187,6 +187,16 @@ pub fn check_time_step(scene: &Scene) -> Vec<FieldError> {
         Err(e) => return vec![e],
     };
     let mut errs = Vec::new();
+    if let (Some(_), Some(s), Some(f)) = (&model.coupling, &model.shell, &model.fluid) {
+        let inside = s.shell.x.iter().filter(|x| crate::coupling::Medium::master(&f.fluid, x).is_some()).count();
+        if inside == 0 {
+            errs.push(FieldError::new(
+                "coupling",
+                "no shell node inside the fluid grid",
+                "a shell that lies (at least in part) inside [fluid.grid]",
+            ));
+        }
+    }
     let run = &scene.run;
     if let Some(dt) = run.dt {
         for (limit, name) in model.limits() {

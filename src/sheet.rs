@@ -76,12 +76,7 @@ impl Sheet {
         let v = self.velocity;
         let next = match self.update {
             DragUpdate::Explicit => v + dt * self.force(v) / self.mass,
-            DragUpdate::Implicit => {
-                // Backward Euler on u = |v|: β dt u² + (1 + α dt) u − u_n = 0, stable root.
-                let (alpha, beta) = self.rates();
-                let (u, c) = (v.abs(), 1.0 + alpha * dt);
-                (2.0 * u / (c + (c * c + 4.0 * beta * dt * u).sqrt())).copysign(v)
-            }
+            DragUpdate::Implicit => self.layer.backward_euler_speed(v.abs(), self.area, self.mass, dt).copysign(v),
         };
         if !next.is_finite() || next.abs() > v.abs() {
             return Err(Error::Unstable {

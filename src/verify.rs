@@ -4,7 +4,8 @@
 //! The tolerance file of `NAME.csv` is `NAME.tol.csv`, with columns `column,abs,rel,reason`: a
 //! candidate value `c` passes against golden `g` when `|c − g| ≤ abs + rel·|g|`. A row with
 //! column `*` sets the tolerance of every column not named. Every tolerance carries its reason.
-//! NaN never passes. Cells that are not numbers must match as text. Rows are compared in order.
+//! NaN never passes; equal infinities match. Cells that are not numbers must match as text. Rows
+//! are compared in order.
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -184,8 +185,11 @@ pub fn verify(golden: &Path, candidate: &Path, tolerances: Option<&Path>) -> Res
             let (gs, cs) = (gr.get(gj).map_or("", String::as_str), cr.get(cj).map_or("", String::as_str));
             let ok = match (gs.parse::<f64>(), cs.parse::<f64>()) {
                 (Ok(gv), Ok(cv)) => {
-                    let d = (cv - gv).abs();
-                    let allowed = tolerance.abs + tolerance.rel * gv.abs();
+                    // Equal infinities match (a limit that does not exist, written as inf);
+                    // NaN never does.
+                    let d = if gv.is_infinite() && gv == cv { 0.0 } else { (cv - gv).abs() };
+                    // An infinite golden value allows nothing but itself (rel·|g| would be ∞).
+                    let allowed = if gv.is_infinite() { 0.0 } else { tolerance.abs + tolerance.rel * gv.abs() };
                     let ratio = if d == 0.0 { 0.0 } else { d / allowed };
                     if ratio.is_nan() || ratio > rep.worst_ratio {
                         rep.worst_row = row;

@@ -21,6 +21,13 @@ fn scene_text() -> String {
     std::fs::read_to_string(SCENE).unwrap()
 }
 
+/// `text.replace(from, to)`, failing when `from` is not there (so an edited fixture cannot turn a
+/// test into one of the wrong case).
+fn swap(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "the scene no longer contains {from:?}");
+    text.replace(from, to)
+}
+
 /// The plate scene with a slow heavy gas (c = 10 m/s) and a soft fabric, so that neither the
 /// fluid's CFL limit nor the shell's sits below the drag's 254.5 µs: only the coupling is probed.
 fn drag_only(text: &str) -> String {
@@ -59,7 +66,7 @@ fn porous_plate_decays_as_the_closed_form() {
 fn decay_error_falls_at_first_order() {
     let mut errs = Vec::new();
     for dt in [8e-6, 4e-6, 2e-6] {
-        let scene = parse(&scene_text().replace("safety = 0.3", &format!("dt = {dt:e}")));
+        let scene = parse(&swap(&scene_text(), "safety = 0.3", &format!("dt = {dt:e}")));
         let out = run::run(&scene, None, false).unwrap();
         let h = &out.history;
         let (v, ex) =
@@ -79,11 +86,10 @@ fn decay_error_falls_at_first_order() {
 #[test]
 fn momentum_of_fabric_and_fluid_is_conserved() {
     for update in ["explicit", "implicit"] {
-        let text = scene_text()
-            .replace("rho = 1000.0", "rho = 1.29\nvelocity = [0.0, 0.0, -1.0]")
-            .replace("p = 85017857.14285715 ", "p = 109673.04 ")
-            .replace("drag_update = \"explicit\"", &format!("drag_update = \"{update}\""))
-            .replace("reference = \"decay\"", "");
+        let text = swap(&scene_text(), "rho = 1000.0", "rho = 1.29\nvelocity = [0.0, 0.0, -1.0]");
+        let text = swap(&text, "p = 85017857.14285715 ", "p = 109673.04 ");
+        let text = swap(&text, "drag_update = \"explicit\"", &format!("drag_update = \"{update}\""));
+        let text = swap(&text, "reference = \"decay\"", "");
         let scene = parse(&text);
         let mut model = Model::build(&scene).unwrap();
         let momentum = |m: &Model| {
@@ -110,13 +116,13 @@ fn drag_stability_on_both_sides_of_the_limit() {
     let limit = 254.5429e-6; // 2 m_r / k at 2.7 m/s, m_r → m for a fluid 1e3 times heavier
     let base = drag_only(&scene_text());
     let fixed = |factor: f64, update: &str| {
-        base.replace("safety = 0.3", &format!("dt = {:e}\nallow_unstable_dt = true", factor * limit))
-            .replace("drag_update = \"explicit\"", &format!("drag_update = \"{update}\""))
+        let t = swap(&base, "safety = 0.3", &format!("dt = {:e}\nallow_unstable_dt = true", factor * limit));
+        swap(&t, "drag_update = \"explicit\"", &format!("drag_update = \"{update}\""))
     };
     let dir = tempfile::tempdir().unwrap();
     for (factor, update, code) in [(0.9, "explicit", 0), (1.5, "explicit", 3), (10.0, "implicit", 0)] {
         let scene = dir.path().join(format!("{update}_{factor}.toml"));
-        std::fs::write(&scene, fixed(factor, update).replace("end_time = 1.0e-3", "end_time = 1.0e-2")).unwrap();
+        std::fs::write(&scene, swap(&fixed(factor, update), "end_time = 1.0e-3", "end_time = 1.0e-2")).unwrap();
         let out = dir.path().join(format!("{update}_{factor}"));
         let o = Command::new(BIN).arg("run").arg(&scene).arg("--out").arg(&out).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
@@ -137,7 +143,7 @@ fn drag_stability_on_both_sides_of_the_limit() {
     }
     // Without allow_unstable_dt, a fixed step above the limit is refused before the run.
     let scene = dir.path().join("refused.toml");
-    std::fs::write(&scene, base.replace("safety = 0.3", &format!("dt = {:e}", 1.5 * limit))).unwrap();
+    std::fs::write(&scene, swap(&base, "safety = 0.3", &format!("dt = {:e}", 1.5 * limit))).unwrap();
     let o = Command::new(BIN).arg("run").arg(&scene).arg("--out").arg(dir.path().join("r")).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
@@ -195,5 +201,74 @@ fn impermeable_wall_leaks_less_than_one_percent() {
     let leak = f.iter().filter(|r| r[0] > 1.05 && r[0] < 1.2).map(|r| r[2] * r[3]).sum::<f64>() / 3.0 / (1.29 * 2.7);
     eprintln!("impermeable wall: mass flux through it {:.3} % of the inflow", 100.0 * leak);
     // The issue's band.
+    assert!(leak.abs() < 0.01, "{leak}");
+}
+
+/// With the automatic step and only the drag limiting it (soft fabric, slow heavy gas), every step
+/// is the scene's safety times the coupling's limit 2 m_r/k of the step before: the automatic Δt
+/// includes the coupling and never exceeds it.
+#[test]
+fn automatic_step_respects_the_coupling_limit() {
+    let text = swap(&drag_only(&scene_text()), "safety = 0.3", "safety = 0.9");
+    let text = swap(&text, "end_time = 1.0e-3", "end_time = 1.0e-2");
+    let out = run::run(&parse(&text), None, false).unwrap();
+    let h = &out.history;
+    let (dt, lim) = (h.column("dt [s]").unwrap(), h.column("coupling_stable_dt [s]").unwrap());
+    let mut binding = 0;
+    for k in 1..dt.len() - 1 {
+        // dt of row k was chosen from the state of row k - 1 (history_every = 1).
+        assert!(dt[k] <= 0.9 * lim[k - 1] * (1.0 + 1e-12), "row {k}: dt {} above 0.9 x {}", dt[k], lim[k - 1]);
+        binding += usize::from(dt[k] >= 0.9 * lim[k - 1] * (1.0 - 1e-12));
+    }
+    eprintln!("coupling limit binding in {binding} of {} steps", dt.len() - 2);
+    assert!(binding > 0 && binding == dt.len() - 2, "the coupling sets every step here");
+}
+
+/// The implicit drag in steady through-flow: its splitting error (the law taken at the post-impulse
+/// velocity) is first order in Δt. Against the explicit drag's pressure drop, halving Δt halves the
+/// deficit (−113 Pa at safety 0.5, about −62 Pa at 0.25).
+#[test]
+fn implicit_drag_through_flow_error_is_first_order() {
+    let base = std::fs::read_to_string("fixtures/scenes/porous_channel.toml").unwrap();
+    let drop = |text: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("c.toml");
+        std::fs::write(&scene, text).unwrap();
+        let o = Command::new(BIN).arg("run").arg(&scene).arg("--out").arg(dir.path()).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let f = channel_fields(dir.path());
+        let up = f.iter().filter(|r| r[0] > 0.8 && r[0] < 0.95).map(|r| r[1]).sum::<f64>() / 3.0;
+        let down = f.iter().filter(|r| r[0] > 1.05 && r[0] < 1.2).map(|r| r[1]).sum::<f64>() / 3.0;
+        up - down
+    };
+    let explicit = drop(&base);
+    let implicit = |safety: &str| {
+        drop(&swap(
+            &swap(&base, "safety = 0.5", safety),
+            "sides = \"one\"",
+            "sides = \"one\"\ndrag_update = \"implicit\"",
+        ))
+    };
+    let (d1, d2) = (implicit("safety = 0.5") - explicit, implicit("safety = 0.25") - explicit);
+    eprintln!("implicit drag in through-flow: dp deficit {d1:.1} Pa at safety 0.5, {d2:.1} Pa at 0.25 (explicit dp {explicit:.1} Pa)");
+    let order = (d1 / d2).log2();
+    // First order: the deficit is k Δt / m_r of the drop to leading order.
+    assert!(d1 < 0.0 && d2 < 0.0 && (order - 1.0).abs() < 0.2, "order {order}");
+}
+
+/// A wall held only along its normal (dofs = "z") is as tight as a clamped one: the reduced mass
+/// counts the held direction as immovable.
+#[test]
+fn wall_held_along_its_normal_only() {
+    let base = std::fs::read_to_string("fixtures/scenes/wall_channel.toml").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("w.toml");
+    std::fs::write(&scene, swap(&base, "dofs = \"clamped\"", "dofs = \"z\"")).unwrap();
+    let o = Command::new(BIN).arg("run").arg(&scene).arg("--out").arg(dir.path()).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let f = channel_fields(dir.path());
+    let leak = f.iter().filter(|r| r[0] > 1.05 && r[0] < 1.2).map(|r| r[2] * r[3]).sum::<f64>() / 3.0 / (1.29 * 2.7);
+    eprintln!("wall held along z only: leak {:.3} % of the inflow", 100.0 * leak);
+    // The issue's band, as for the clamped wall.
     assert!(leak.abs() < 0.01, "{leak}");
 }

@@ -224,3 +224,49 @@ fn drag_stability_on_both_sides_of_the_limit() {
     assert!(above > 27.0 || above.is_nan(), "grows past 10 v0: {above}");
     assert!(implicit <= 2.7 && !reversed, "{implicit}");
 }
+
+proptest! {
+    /// Eq 21 through the real fluid's master points: for random grids (some axes periodic) and
+    /// random points inside them, the weights are non-negative, sum to one, and reproduce the point
+    /// (Σ Nᵢ xᵢ = x, with periodic images unwrapped): the shape functions are a partition of unity
+    /// that is exact for linear fields, so Σ Nᵢ F = F and the force acts at the node's place.
+    #[test]
+    fn fluid_master_points_partition_unity(
+        n in prop::array::uniform3(1usize..5), l in prop::array::uniform3(0.1f64..3.0),
+        per in prop::array::uniform3(any::<bool>()), u in prop::array::uniform3(0.0f64..1.0),
+    ) {
+        use porous_fsi::fluid::{BoundariesSpec, BoundarySpec, Fluid, FluidSpec, GridSpec, StateSpec};
+        let grid = GridSpec { origin: [-0.3, 0.2, 1.0], lengths: l, nx: n[0], ny: n[1], nz: n[2] };
+        let mut spec = FluidSpec::uniform(grid, StateSpec::new(1.0, 1.0, [0.0; 3]));
+        let mut b = BoundariesSpec::all(BoundarySpec::Wall);
+        for (d, faces) in [(&mut b.x_min, &mut b.x_max), (&mut b.y_min, &mut b.y_max), (&mut b.z_min, &mut b.z_max)].into_iter().enumerate() {
+            if per[d] {
+                (*faces.0, *faces.1) = (BoundarySpec::Periodic, BoundarySpec::Periodic);
+            }
+        }
+        spec.boundaries = b;
+        let f = Fluid::new(&spec).unwrap();
+        // Strictly inside the box (a point on the outer face of a wall axis is outside the grid).
+        let x = Vector3::new(-0.3 + 0.999 * u[0] * l[0], 0.2 + 0.999 * u[1] * l[1], 1.0 + 0.999 * u[2] * l[2]);
+        let (e, _) = f.locate([x.x, x.y, x.z]).expect("inside");
+        let (_, w) = Medium::master(&f, &x).expect("inside");
+        prop_assert!(w.iter().all(|&wi| wi >= -1e-15), "{w:?}");
+        // Round-off of a sum of 8 products.
+        prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+        // The element's corners, unwrapped across periodic faces: centre ± h/2 per axis.
+        let c = f.grid().element_centre(e);
+        let h = [l[0] / n[0] as f64, l[1] / n[1] as f64, l[2] / n[2] as f64];
+        let mut rebuilt = [0.0; 3];
+        for a in 0..8 {
+            // VTK hexahedron order: x is + at local nodes 1, 2, 5, 6; y at 2, 3, 6, 7; z at 4–7.
+            let s = [if matches!(a, 1 | 2 | 5 | 6) { 1.0 } else { -1.0 }, if a % 4 >= 2 { 1.0 } else { -1.0 }, if a >= 4 { 1.0 } else { -1.0 }];
+            for d in 0..3 {
+                rebuilt[d] += w[a] * (c[d] + 0.5 * s[d] * h[d]);
+            }
+        }
+        for d in 0..3 {
+            // Round-off relative to the box size.
+            prop_assert!((rebuilt[d] - x[d]).abs() < 1e-12 * (1.0 + l[d]), "axis {d}: {} vs {}", rebuilt[d], x[d]);
+        }
+    }
+}

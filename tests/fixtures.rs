@@ -126,3 +126,25 @@ fn golden_sod_agrees_with_the_exact_solution() {
     // A second-order MUSCL scheme at 200 cells: a few 1e-3 (first-order upwind: about 1e-2).
     assert!(l1 < 5e-3, "{l1}");
 }
+
+/// The golden porous plate against the closed form of a free sheet, computed here (not by
+/// src/sheet.rs): every row within 1 % of v₀ (observed 0.8 %, the explicit drag's first-order
+/// error at Δt = 8 µs).
+#[test]
+fn golden_porous_plate_agrees_with_the_closed_form() {
+    let mut r = csv::Reader::from_path("fixtures/golden/porous_plate/history.csv").unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (t, v) = (col("time [s]"), col("structure_normal_velocity [m/s]"));
+    let (alpha, beta) = (1599174.0 / 533.77, 480514.0 / 533.77);
+    let mut n = 0;
+    for rec in r.records() {
+        let rec = rec.unwrap();
+        let (t, v) = (rec[t].parse::<f64>().unwrap(), rec[v].parse::<f64>().unwrap());
+        let g = (1.0 - (-alpha * t).exp()) / alpha;
+        let exact = 2.7 * (-alpha * t).exp() / (1.0 + beta * 2.7 * g);
+        assert!((v - exact).abs() < 0.01 * 2.7, "t = {t}: {v} vs {exact}");
+        n += 1;
+    }
+    assert!(n > 100);
+}

@@ -125,13 +125,20 @@ fn missing_file() {
     assert!(err.contains("nowhere.toml") && err.contains("cannot read the scene"), "{err}");
 }
 
-/// A run that goes unstable exits 3 with a diagnosis and keeps what it had computed.
+/// A run that goes unstable exits 3 with a diagnosis and keeps what it had computed: the history
+/// holds the initial state (the step that grew is not written).
 #[test]
 fn unstable_run_keeps_its_outputs() {
-    let (code, err, wrote) = run_text(&bundled().replace("dt = 1.0e-5 ", "allow_unstable_dt = true\ndt = 3.8e-4 "));
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("scene.toml");
+    std::fs::write(&scene, bundled().replace("dt = 1.0e-5 ", "allow_unstable_dt = true\ndt = 3.8e-4 ")).unwrap();
+    let (code, err, wrote) = run_file(&scene, dir.path());
     assert_eq!(code, 3, "{err}");
     assert!(wrote);
     assert!(err.contains("run unstable at t = ") && err.contains("explicit limit 2m/k"), "{err}");
+    let history = std::fs::read_to_string(dir.path().join("out/history.csv")).unwrap();
+    assert_eq!(history.lines().count(), 2, "header and the state at t = 0:\n{history}");
+    assert!(dir.path().join("out/summary.csv").is_file());
 }
 
 /// The bundled scene runs and writes both tables with units in the column names, time first.

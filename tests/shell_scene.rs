@@ -38,13 +38,13 @@ fn membrane_scene_runs_against_hencky() {
     );
     // The band for Hencky's solution.
     assert!(err.abs() < 0.03, "{err}");
-    assert!(get("hourglass_over_internal [-]") < 0.1);
+    assert!(get("shell_hourglass_over_internal [-]") < 0.1);
 
     // The automatic step never exceeds the element estimate of its step.
     let mut r = csv::Reader::from_path(out.join("history.csv")).unwrap();
     let h = r.headers().unwrap().clone();
     let (dt, est) =
-        (h.iter().position(|c| c == "dt [s]").unwrap(), h.iter().position(|c| c == "stable_dt [s]").unwrap());
+        (h.iter().position(|c| c == "dt [s]").unwrap(), h.iter().position(|c| c == "shell_stable_dt [s]").unwrap());
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     for w in rows.windows(2) {
         // dt of a row was chosen from the estimate at the start of its step: the previous row's.

@@ -94,3 +94,23 @@ fn unreadable_input_exits_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("golden.tol.csv"), "{}", text(&o));
 }
+
+/// A limit that does not exist is written as `inf`: equal infinities match, an infinity against a
+/// number does not.
+#[test]
+fn equal_infinities_match() {
+    let golden = "time [s],limit [s]\n0,inf\n1,inf\n";
+    let (_d, o) = setup_with(golden, golden);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let (_d, o) = setup_with(golden, "time [s],limit [s]\n0,inf\n1,5\n");
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+}
+
+fn setup_with(golden: &str, candidate: &str) -> (tempfile::TempDir, std::process::Output) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("golden.csv"), golden).unwrap();
+    std::fs::write(dir.path().join("golden.tol.csv"), "column,abs,rel,reason\n*,0,1e-12,round-off\n").unwrap();
+    std::fs::write(dir.path().join("cand.csv"), candidate).unwrap();
+    let o = run(dir.path());
+    (dir, o)
+}

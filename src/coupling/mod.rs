@@ -160,9 +160,11 @@ impl Coupling {
             if let Some(p) = p {
                 let inv_mf: f64 =
                     (0..p.count).map(|i| p.weights[i] * total[&p.nodes[i]] / medium.mass(p.nodes[i])).sum();
-                // A node held in all three translations does not move: its mass counts as infinite.
-                let held = shell.fixity[s][..3].iter().all(|&f| f);
-                let inv_ms = if held { 0.0 } else { 1.0 / shell.mass[s] };
+                // The structure node's inverse mass along the normal: a translation it is held in
+                // does not move, so it counts as infinitely heavy in that direction.
+                let fix = &shell.fixity[s];
+                let free_n2: f64 = (0..3).filter(|&k| !fix[k]).map(|k| p.normal[k] * p.normal[k]).sum();
+                let inv_ms = free_n2 / shell.mass[s];
                 p.reduced_mass = 1.0 / (inv_ms + inv_mf);
             }
         }
@@ -207,7 +209,8 @@ impl Coupling {
                         continue;
                     }
                     let w = p.v_rel.dot(&p.normal);
-                    max_w = max_w.max(w.abs());
+                    // f64::max drops a NaN; keep it, so the diagnosis sees it.
+                    max_w = if w.is_nan() || max_w.is_nan() { f64::NAN } else { max_w.max(w.abs()) };
                     limit = limit.min(2.0 * p.reduced_mass / self.layer.drag_stiffness(w, p.area));
                     p.normal * self.normal_force(w, p.area, p.reduced_mass, dt)
                 }
@@ -255,13 +258,11 @@ impl Coupling {
     /// at any Δt; being equal and opposite, it conserves momentum exactly.
     pub fn normal_force(&self, w: f64, area: f64, reduced_mass: f64, dt: f64) -> f64 {
         match self.update {
+            // Eq 19 over the thickness and the area: the normal component of force_on_fluid.
             DragUpdate::Explicit => area * self.layer.pressure_drop(w),
             DragUpdate::Implicit => {
-                let c = area * self.layer.thickness / reduced_mass;
-                let (alpha, beta) = (c * self.layer.law.a, c * self.layer.law.b);
-                let (u, q) = (w.abs(), 1.0 + alpha * dt);
-                let u_next = 2.0 * u / (q + (q * q + 4.0 * beta * dt * u).sqrt());
-                reduced_mass * (u - u_next).copysign(w) / dt
+                let u_next = self.layer.backward_euler_speed(w.abs(), area, reduced_mass, dt);
+                reduced_mass * (w.abs() - u_next).copysign(w) / dt
             }
         }
     }

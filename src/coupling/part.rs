@@ -49,6 +49,10 @@ impl CouplingSpec {
             if !(factor > 0.0 && factor <= 1.0) {
                 errs.push(FieldError::new("coupling.law.factor", factor, "a number in (0, 1]"));
             }
+            // A wall pushes the fluid back out of the side it entered from: it has one side.
+            if self.sides == Sides::Two {
+                errs.push(FieldError::new("coupling.sides", "\"two\"", "\"one\" for an impermeable wall"));
+            }
         }
     }
 }

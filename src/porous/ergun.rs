@@ -132,6 +132,20 @@ impl PorousLayer {
         n.into_inner() * (area * self.pressure_drop(w))
     }
 
+    /// The implicit (backward Euler) drag on a body of mass `mass` [kg] carrying area `area` [m²]
+    /// and moving at the normal speed `u ≥ 0` [m/s] relative to the fluid: the speed after `dt`,
+    /// the root of `m (u⁺ − u) = −Δt A e (a u⁺ + b u⁺²)`,
+    /// $$u^+ = \frac{2u}{q + \sqrt{q^2 + 4\beta\Delta t\,u}},\quad q = 1 + \alpha\Delta t,\
+    ///   \alpha = \frac{A e a}{m},\ \beta = \frac{A e b}{m}$$
+    /// (the stable form of the quadratic's positive root). It never changes sign and is stable at
+    /// any Δt. Used by the 0-D sheet and by the coupling's implicit drag.
+    pub fn backward_euler_speed(&self, u: f64, area: f64, mass: f64, dt: f64) -> f64 {
+        let c = area * self.thickness / mass;
+        let (alpha, beta) = (c * self.law.a, c * self.law.b);
+        let q = 1.0 + alpha * dt;
+        2.0 * u / (q + (q * q + 4.0 * beta * dt * u).sqrt())
+    }
+
     /// |dF/dw| = A e (a + 2b|w|) [kg s⁻¹]: the drag stiffness `k` that bounds the explicit time step
     /// of a node of mass `m` to Δt < 2m/k.
     #[inline]

@@ -46,6 +46,9 @@ pub struct ShellSpec {
     pub reference: Option<Reference>,
 }
 
+/// Largest shell mesh accepted (memory: about 0.3 kB per element and node).
+pub const MAX_ELEMENTS: usize = 10_000_000;
+
 fn default_points() -> usize {
     1
 }
@@ -144,6 +147,19 @@ impl ShellSpec {
         for k in 0..3 {
             check::finite(errs, &format!("{path}.offset[{k}]"), self.offset[k]);
             check::finite(errs, &format!("{path}.velocity[{k}]"), self.velocity[k]);
+        }
+        let elements = match self.mesh {
+            MeshSpec::Rectangle { nx, ny, .. } => nx.saturating_mul(ny),
+            MeshSpec::Disc { n, m, .. } => {
+                n.saturating_mul(n).saturating_add(4usize.saturating_mul(n).saturating_mul(m))
+            }
+        };
+        if elements > MAX_ELEMENTS {
+            errs.push(FieldError::new(
+                format!("{path}.mesh"),
+                format!("{elements} elements"),
+                format!("at most {MAX_ELEMENTS} elements"),
+            ));
         }
         check::positive(errs, &format!("{path}.thickness"), self.thickness);
         self.material().validate(&format!("{path}.material"), errs);

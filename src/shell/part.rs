@@ -35,9 +35,11 @@ impl ShellPart {
     /// For a disc: (radius, deflection) of every node, sorted by radius, and Hencky's w₀.
     fn hencky(&self) -> (Vec<(f64, f64)>, f64, hencky::Profile) {
         let s = &self.shell;
-        let a = s.mesh.nodes.iter().map(|p| p.norm()).fold(0.0, f64::max);
-        let mut pts: Vec<(f64, f64)> =
-            (0..s.x.len()).map(|i| (s.mesh.nodes[i].norm(), s.x[i].z - s.mesh.nodes[i].z)).collect();
+        // Radii from the disc's centre (the mesh centroid: the scene may offset the mesh).
+        let c = s.mesh.nodes.iter().sum::<Vector3<f64>>() / s.mesh.nodes.len() as f64;
+        let r = |i: usize| (s.mesh.nodes[i] - c).norm();
+        let a = (0..s.x.len()).map(r).fold(0.0, f64::max);
+        let mut pts: Vec<(f64, f64)> = (0..s.x.len()).map(|i| (r(i), s.x[i].z - s.mesh.nodes[i].z)).collect();
         pts.sort_by(|p, q| p.0.total_cmp(&q.0));
         let m = &s.material;
         let scale = a * (s.pressure.abs() * a / (m.young * s.thickness)).cbrt();
@@ -67,18 +69,18 @@ impl Part for ShellPart {
 
     fn history_columns(&self) -> Vec<String> {
         let mut c: Vec<String> = [
-            "stable_dt [s]",
-            "kinetic_energy [J]",
-            "internal_energy [J]",
-            "hourglass_energy [J]",
-            "external_work [J]",
-            "damped_energy [J]",
-            "max_displacement [m]",
+            "shell_stable_dt [s]",
+            "shell_kinetic_energy [J]",
+            "shell_internal_energy [J]",
+            "shell_hourglass_energy [J]",
+            "shell_external_work [J]",
+            "shell_damped_energy [J]",
+            "shell_max_displacement [m]",
         ]
         .map(String::from)
         .to_vec();
         if self.probe.is_some() {
-            c.extend(["probe_ux [m]", "probe_uy [m]", "probe_uz [m]"].map(String::from));
+            c.extend(["shell_probe_ux [m]", "shell_probe_uy [m]", "shell_probe_uz [m]"].map(String::from));
         }
         c
     }
@@ -104,10 +106,14 @@ impl Part for ShellPart {
 
     fn summary(&self, _t: f64) -> (Vec<String>, Vec<f64>) {
         let e = self.shell.energy_n;
-        let mut names: Vec<String> =
-            ["elements [-]", "stable_dt_final [s]", "max_displacement [m]", "hourglass_over_internal [-]"]
-                .map(String::from)
-                .to_vec();
+        let mut names: Vec<String> = [
+            "shell_elements [-]",
+            "shell_stable_dt_final [s]",
+            "shell_max_displacement [m]",
+            "shell_hourglass_over_internal [-]",
+        ]
+        .map(String::from)
+        .to_vec();
         let mut values = vec![
             self.shell.mesh.quads.len() as f64,
             self.shell.stable_dt(),
@@ -116,7 +122,7 @@ impl Part for ShellPart {
         ];
         if let Some(p) = self.probe {
             let u = self.shell.x[p] - self.shell.mesh.nodes[p];
-            names.extend(["probe_ux [m]", "probe_uy [m]", "probe_uz [m]"].map(String::from));
+            names.extend(["shell_probe_ux [m]", "shell_probe_uy [m]", "shell_probe_uz [m]"].map(String::from));
             values.extend([u.x, u.y, u.z]);
         }
         if self.reference == Some(Reference::Hencky) {
