@@ -157,7 +157,9 @@ fn cmd_golden(names: &[String], fixtures: &Path) -> Result<ExitCode, Error> {
              profile = \"{}\"\n",
             env!("CARGO_PKG_VERSION"),
             git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into()),
-            git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| s.is_empty()),
+            // The golden files being rewritten do not count as a change to the code.
+            git(&["status", "--porcelain", "--untracked-files=no", "--", ".", ":!fixtures/golden"])
+                .is_some_and(|s| s.is_empty()),
             if cfg!(debug_assertions) { "debug" } else { "release" },
         );
         table::write_atomic(&dir.join("PROVENANCE.toml"), provenance.as_bytes())?;
