@@ -49,6 +49,8 @@ impl Fluid {
             for j in 0..ny {
                 for i in 0..nx {
                     let el = i + nx * (j + ny * k);
+                    // Written out rather than Grid::element_nodes: the map over offsets cost 30 % of the
+                    // Lagrangian phase in the criterion benchmark.
                     let nodes = [
                         px[i] + py[j] + pz[k],
                         px[i + 1] + py[j] + pz[k],
@@ -192,6 +194,8 @@ impl Fluid {
                     let net = (fxv[fxl + 1] - fxv[fxl]) + (fyv[fyl + nx] - fyv[fyl]) + (fzv[el + nx * ny] - fzv[el]);
                     let mut work = -(self.p_half[el] + self.q[el]) * net;
                     if need_grad {
+                        // Written out rather than Grid::element_nodes: the map over offsets cost 30 % of the
+                        // Lagrangian phase in the criterion benchmark.
                         let nodes = [
                             px[i] + py[j] + pz[k],
                             px[i + 1] + py[j] + pz[k],

@@ -57,6 +57,8 @@ impl Fluid {
         let [px, py, pz] = &g.plane;
         for el in 0..g.num_elements() {
             let (i, j, k) = (el % nx, (el / nx) % ny, el / (nx * ny));
+            // Written out rather than Grid::element_nodes: the map over offsets cost 30 % of the
+            // Lagrangian phase in the criterion benchmark.
             let nodes = [
                 px[i] + py[j] + pz[k],
                 px[i + 1] + py[j] + pz[k],
