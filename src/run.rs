@@ -61,19 +61,18 @@ pub struct Model {
 impl Model {
     /// Builds what a validated scene declares.
     pub fn build(scene: &Scene) -> std::result::Result<Model, FieldError> {
-        let layer = || {
-            scene.porous.as_ref().map(|p| p.layer()).transpose().map_err(|e| match e {
-                Error::Domain(f) => f,
-                other => FieldError::new("porous", other, "a valid porous law"),
-            })
-        };
-        let sheet = match (&scene.sheet, layer()?) {
+        // Built once: the sheet and the coupling share the fabric's law.
+        let layer = scene.porous.as_ref().map(|p| p.layer()).transpose().map_err(|e| match e {
+            Error::Domain(f) => f,
+            other => FieldError::new("porous", other, "a valid porous law"),
+        })?;
+        let sheet = match (&scene.sheet, layer) {
             (Some(s), Some(l)) => Some(Sheet::new(s, l)),
             _ => None,
         };
         let shell = scene.shell.as_ref().map(ShellPart::new).transpose()?;
         let fluid = scene.fluid.as_ref().map(|f| FluidPart::new(f, scene.compare.riemann.as_ref())).transpose()?;
-        let coupling = match (&scene.coupling, &shell, layer()?) {
+        let coupling = match (&scene.coupling, &shell, layer) {
             (Some(c), Some(s), Some(l)) => Some(CouplingPart::new(c, l, &s.shell)?),
             _ => None,
         };

@@ -73,8 +73,7 @@ impl CouplingPart {
                 let (normals, areas) = geometry::normals_and_areas(shell);
                 let area: f64 = areas.iter().sum();
                 let n = normals.iter().sum::<Vector3<f64>>().normalize();
-                let v0 = (0..shell.x.len()).map(|i| shell.v[i].dot(&n) * shell.mass[i]).sum::<f64>()
-                    / shell.mass.iter().sum::<f64>();
+                let v0 = Self::normal_velocity(shell, &n);
                 if v0 == 0.0 {
                     return Err(FieldError::new(
                         "coupling.reference",
