@@ -52,13 +52,13 @@ fn porous_plate_decays_as_the_closed_form() {
     let dir = tempfile::tempdir().unwrap();
     let o = Command::new(BIN).arg("run").arg(SCENE).arg("--out").arg(dir.path()).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let err = summary_value(dir.path(), "decay_max_error_relative [-]");
+    let err = summary_value(dir.path(), "plate_flow_decay_max_error_relative [-]");
     eprintln!("porous plate: largest velocity error {:.3} % of v0", 100.0 * err);
     // The band: 1 % at the automatic step.
     assert!(err < 0.01, "{err}");
-    let decay = std::fs::read_to_string(dir.path().join("decay.csv")).unwrap();
+    let decay = std::fs::read_to_string(dir.path().join("plate_flow_decay.csv")).unwrap();
     assert!(decay.starts_with("time [s],structure_normal_velocity [m/s],closed_form_velocity [m/s]"));
-    assert_eq!(&std::fs::read(dir.path().join("decay.png")).unwrap()[1..4], b"PNG");
+    assert_eq!(&std::fs::read(dir.path().join("plate_flow_decay.png")).unwrap()[1..4], b"PNG");
 }
 
 /// The explicit drag is first order: halving a fixed Δt halves the error (observed orders printed).
@@ -70,7 +70,7 @@ fn decay_error_falls_at_first_order() {
         let out = run::run(&scene, None, false).unwrap();
         let h = &out.history;
         let (v, ex) =
-            (h.column("structure_normal_velocity [m/s]").unwrap(), h.column("closed_form_velocity [m/s]").unwrap());
+            (h.column("plate_flow_structure_normal_velocity [m/s]").unwrap(), h.column("plate_flow_closed_form_velocity [m/s]").unwrap());
         errs.push(v.iter().zip(&ex).map(|(a, b)| (a - b).abs() / 2.7).fold(0.0, f64::max));
     }
     for k in 1..errs.len() {
@@ -130,14 +130,14 @@ fn drag_stability_on_both_sides_of_the_limit() {
         let v = csv::Reader::from_path(out.join("history.csv"))
             .unwrap()
             .deserialize::<std::collections::HashMap<String, f64>>()
-            .map(|r| r.unwrap()["structure_normal_velocity [m/s]"].abs())
+            .map(|r| r.unwrap()["plate_flow_structure_normal_velocity [m/s]"].abs())
             .fold(0.0, f64::max);
         eprintln!("{update} drag at {factor}x the limit: largest |v| {v:.3e} m/s, exit {code}");
         if code == 3 {
             assert!(err.contains("explicit Ergun drag limit") && err.contains("implicit"), "{err}");
         } else {
             assert!(v <= 2.7 * (1.0 + 1e-12), "bounded by v0: {v}");
-            let e = summary_value(&out, "decay_max_error_relative [-]");
+            let e = summary_value(&out, "plate_flow_decay_max_error_relative [-]");
             eprintln!("  its largest error against the closed form: {:.1} % of v0", 100.0 * e);
         }
     }
@@ -213,7 +213,7 @@ fn automatic_step_respects_the_coupling_limit() {
     let text = swap(&text, "end_time = 1.0e-3", "end_time = 1.0e-2");
     let out = run::run(&parse(&text), None, false).unwrap();
     let h = &out.history;
-    let (dt, lim) = (h.column("dt [s]").unwrap(), h.column("coupling_stable_dt [s]").unwrap());
+    let (dt, lim) = (h.column("dt [s]").unwrap(), h.column("plate_flow_stable_dt [s]").unwrap());
     let mut binding = 0;
     for k in 1..dt.len() - 1 {
         // dt of row k was chosen from the state of row k - 1 (history_every = 1).

@@ -98,7 +98,7 @@ fn golden_membrane_agrees_with_hencky() {
     let mut r = csv::Reader::from_path("fixtures/golden/membrane_pressure/summary.csv").unwrap();
     let h = r.headers().unwrap().clone();
     let row = r.records().next().unwrap().unwrap();
-    let w = row[h.iter().position(|c| c == "centre_deflection [m]").unwrap()].parse::<f64>().unwrap();
+    let w = row[h.iter().position(|c| c == "membrane_centre_deflection [m]").unwrap()].parse::<f64>().unwrap();
     let (a, q, e, t) = (0.5_f64, 300.0, 0.4309e9, 1.016e-4);
     let w0 = 0.6535 * a * (q * a / (e * t)).cbrt();
     assert!((w / w0 - 1.0).abs() < 0.01, "{w} vs {w0}");
@@ -139,7 +139,7 @@ fn golden_porous_plate_agrees_with_the_closed_form() {
     let mut r = csv::Reader::from_path("fixtures/golden/porous_plate/history.csv").unwrap();
     let h = r.headers().unwrap().clone();
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
-    let (t, v) = (col("time [s]"), col("structure_normal_velocity [m/s]"));
+    let (t, v) = (col("time [s]"), col("plate_flow_structure_normal_velocity [m/s]"));
     let (alpha, beta) = (1599174.0 / 533.77, 480514.0 / 533.77);
     let mut n = 0;
     for rec in r.records() {

@@ -46,7 +46,7 @@ fn plate(dir: &Path, steps: usize) -> std::path::PathBuf {
     let text = text
         .replace("safety = 0.3", "dt = 8.0e-6")
         .replace("end_time = 1.0e-3 ", &format!("end_time = {:e} ", steps as f64 * 8.0e-6))
-        .replace("[coupling]", "[output]\nvtk_every = 1\n\n[coupling]");
+        .replace("[[couplings]]", "[output]\nvtk_every = 1\n\n[[couplings]]");
     let p = dir.join(format!("plate{steps}.toml"));
     std::fs::write(&p, text).unwrap();
     p
@@ -63,7 +63,7 @@ fn stale_files_go_user_files_stay() {
     let (code, err) = run_in(d, &plate(d, 12), ".");
     assert_eq!(code, 0, "{err}");
     let frames = |n: usize| -> Vec<String> {
-        (0..n).flat_map(|k| [format!("vtk/fluid_{k:04}.vtk"), format!("vtk/shell_{k:04}.vtk")]).collect()
+        (0..n).flat_map(|k| [format!("vtk/fluid_{k:04}.vtk"), format!("vtk/plate_{k:04}.vtk")]).collect()
     };
     let first = files(d);
     for f in frames(13) {

@@ -133,10 +133,10 @@ fn membrane_runaway_keeps_a_sane_last_state() {
         let v: f64 = v.parse().unwrap();
         assert!(v.is_finite() && v.abs() < 1e3, "summary {n} = {v}");
     }
-    let j = names.split(',').position(|c| c == "shell_max_displacement [m]").unwrap();
+    let j = names.split(',').position(|c| c == "membrane_max_displacement [m]").unwrap();
     let w: f64 = values.trim().split(',').nth(j).unwrap().parse().unwrap();
     // Hencky's static deflection of this disc is 0.045 m: the last good state is below it.
-    assert!(w < 0.045, "shell_max_displacement {w} m");
+    assert!(w < 0.045, "membrane_max_displacement {w} m");
 }
 
 /// The sheet's explicit stable step is its reversal limit m/k_s, below 2m/k, in the fixed-Δt check

@@ -10,7 +10,7 @@ mod independent_common;
 use independent_common::fluid3d::{Bc, Fluid3};
 use independent_common::shell::{frame, free_edge, rectangle, Shell, V3};
 use independent_common::{
-    arr, columns, compare, num, scene, COUPLING_COLUMNS, FLUID_COLUMNS, SHELL_COLUMNS, TIME_COLUMNS,
+    arr, columns, compare, named, num, scene, COUPLING_QUANTITIES, FLUID_COLUMNS, SHELL_QUANTITIES, TIME_COLUMNS,
 };
 
 /// Nodal normals and areas from the lumped vector area a = ¼ Σ A_e ê3_e (C98): n = a/|a|, A = |a|.
@@ -60,25 +60,25 @@ fn golden_channel_reduced_follows_the_written_scheme() {
     let s = scene("channel_reduced");
     let (end, safety) = (num(&s, "run.end_time").unwrap(), num(&s, "run.safety").unwrap());
     let every = num(&s, "run.history_every").unwrap() as usize;
-    let (e, a, b) = (num(&s, "porous.thickness").unwrap(), num(&s, "porous.a").unwrap(), num(&s, "porous.b").unwrap());
-    let mesh = &s["shell"]["mesh"];
+    let (e, a, b) = (num(&s, "couplings.0.porous.thickness").unwrap(), num(&s, "couplings.0.porous.a").unwrap(), num(&s, "couplings.0.porous.b").unwrap());
+    let mesh = &s["shells"][0]["mesh"];
     let g = |k: &str| mesh[k].as_float().or_else(|| mesh[k].as_integer().map(|i| i as f64)).unwrap();
-    let off = arr(&s, "shell.offset").unwrap();
+    let off = arr(&s, "shells.0.offset").unwrap();
     let (x0, quads) = rectangle(g("lx"), g("ly"), g("nx") as usize, g("ny") as usize, V3::new(off[0], off[1], off[2]));
     let nn = x0.len();
     let mut shell = Shell::new(
         x0,
         quads,
-        num(&s, "shell.material.young_modulus").unwrap(),
-        num(&s, "shell.material.poisson_ratio").unwrap(),
-        num(&s, "shell.material.density").unwrap(),
-        num(&s, "shell.thickness").unwrap(),
+        num(&s, "shells.0.material.young_modulus").unwrap(),
+        num(&s, "shells.0.material.poisson_ratio").unwrap(),
+        num(&s, "shells.0.material.density").unwrap(),
+        num(&s, "shells.0.thickness").unwrap(),
         0.05, // the default `hourglass`
     );
-    shell.damping = num(&s, "shell.damping").unwrap_or(0.0); // mass-proportional, C99
+    shell.damping = num(&s, "shells.0.damping").unwrap_or(0.0); // mass-proportional, C99
                                                              // The drilling treatment: the tie C44 unless the scene says otherwise (C53).
-    let constraint = s["shell"].get("drill_constraint").and_then(|v| v.as_bool());
-    shell.drilling_from(num(&s, "shell.drill_stiffness"), constraint);
+    let constraint = s["shells"][0].get("drill_constraint").and_then(|v| v.as_bool());
+    shell.drilling_from(num(&s, "shells.0.drill_stiffness"), constraint);
     for (held, on) in shell.held.iter_mut().zip(free_edge(nn, &shell.quads)) {
         *held = [on, on]; // clamped
     }
@@ -378,30 +378,38 @@ fn golden_channel_reduced_follows_the_written_scheme() {
         }
     }
     // Our own names, in the order computed (spec/shell.md, spec/fluid.md, spec/coupling.md,
-    // spec/cases.md); every golden column must be among them.
-    let mut history_names: Vec<&str> = [TIME_COLUMNS, SHELL_COLUMNS, FLUID_COLUMNS, COUPLING_COLUMNS].concat();
-    let measured = [
-        "permeability_velocity [m/s]",
-        "permeability_velocity_mass [m/s]",
-        "membrane_pressure_drop [Pa]",
-        "membrane_force_over_section [Pa]",
-        "membrane_drag_over_area [Pa]",
-        "ergun_at_permeability_velocity [Pa]",
-        "membrane_area [m^2]",
-        "mass_flux_in [kg/s]",
-        "mass_flux_out [kg/s]",
-        "membrane_projected_area [m^2]",
-        "ergun_nodal_over_section [Pa]",
-        "permeability_velocity_spread [m/s]",
-        "coupling_sweeps [-]",
-        "permeability_velocity_drag [m/s]",
-    ];
+    // spec/cases.md), each part's with its name in front (spec/scene-format.md, "Column names");
+    // every golden column must be among them.
+    let (sh, cp) = (s["shells"][0]["name"].as_str().unwrap(), s["couplings"][0]["name"].as_str().unwrap());
+    let mut history_names: Vec<String> = TIME_COLUMNS.iter().map(|c| c.to_string()).collect();
+    history_names.extend(named(sh, SHELL_QUANTITIES));
+    history_names.extend(FLUID_COLUMNS.iter().map(|c| c.to_string()));
+    history_names.extend(named(cp, COUPLING_QUANTITIES));
+    let measured = named(
+        cp,
+        &[
+            "permeability_velocity [m/s]",
+            "permeability_velocity_mass [m/s]",
+            "pressure_drop [Pa]",
+            "force_over_section [Pa]",
+            "drag_over_area [Pa]",
+            "ergun_at_permeability_velocity [Pa]",
+            "area [m^2]",
+            "mass_flux_in [kg/s]",
+            "mass_flux_out [kg/s]",
+            "projected_area [m^2]",
+            "ergun_nodal_over_section [Pa]",
+            "permeability_velocity_spread [m/s]",
+            "sweeps [-]",
+            "permeability_velocity_drag [m/s]",
+        ],
+    );
     let first_measured = history_names.len();
-    history_names.extend(measured);
+    history_names.extend(measured.iter().cloned());
     assert!(rows.iter().all(|r| r.len() == history_names.len()));
     let golden = independent_common::Table::read("fixtures/golden/channel_reduced/history.csv");
     for c in &golden.header {
-        assert!(history_names.contains(&c.as_str()), "history: golden column {c} is not recomputed");
+        assert!(history_names.contains(c), "history: golden column {c} is not recomputed");
     }
     let cols = columns(&history_names, &rows);
     let worst_h = compare("fixtures/golden/channel_reduced", "history", &cols);
@@ -412,7 +420,7 @@ fn golden_channel_reduced_follows_the_written_scheme() {
     // The last quarter: the rows with t ≥ ¾ t_last.
     let quarter = record.iter().filter(|r| r[0] >= 0.75 * t_last).map(|r| r[1]).fold(0.0, f64::max);
     // The last window: the rows with t ≥ t_last − W; trapezoid time means of the fluxes.
-    let window = num(&s, "coupling.reference.channel.window").unwrap();
+    let window = num(&s, "couplings.0.reference.channel.window").unwrap();
     let wr: Vec<&[f64; 5]> = record.iter().filter(|r| r[0] >= t_last - window).collect();
     let (mut win, mut wout) = (0.0, 0.0);
     for p in wr.windows(2) {
@@ -421,37 +429,38 @@ fn golden_channel_reduced_follows_the_written_scheme() {
         wout += 0.5 * (p[0][3] + p[1][3]) * h;
     }
     let stored = wr[wr.len() - 1][4] - wr[0][4];
+    let (of_shell, of_coupling) = (|q: &str| format!("{sh}_{q}"), |q: &str| format!("{cp}_{q}"));
     let mut summary = vec![
-        ("end_time [s]", t),
-        ("steps [-]", steps as f64),
-        ("dt_min [s]", dt_min),
-        ("dt_max [s]", dt_max),
-        ("shell_elements [-]", shell.quads.len() as f64),
-        ("shell_stable_dt_final [s]", shell.stable_dt()),
-        ("shell_max_displacement [m]", shell.max_displacement()),
-        ("shell_hourglass_over_internal [-]", if en_n[1] > 0.0 { en_n[2] / en_n[1] } else { 0.0 }),
-        ("fluid_elements [-]", fluid.num_elements() as f64),
-        ("fluid_mass_change_relative [-]", (rl[9] - r0[9]) / r0[9]),
-        ("fluid_energy_change_relative [-]", (rl[15] - r0[15]) / r0[15]),
-        ("coupling_outside_nodes [-]", 0.0),
+        ("end_time [s]".to_string(), t),
+        ("steps [-]".to_string(), steps as f64),
+        ("dt_min [s]".to_string(), dt_min),
+        ("dt_max [s]".to_string(), dt_max),
+        (of_shell("elements [-]"), shell.quads.len() as f64),
+        (of_shell("stable_dt_final [s]"), shell.stable_dt()),
+        (of_shell("max_displacement [m]"), shell.max_displacement()),
+        (of_shell("hourglass_over_internal [-]"), if en_n[1] > 0.0 { en_n[2] / en_n[1] } else { 0.0 }),
+        ("fluid_elements [-]".to_string(), fluid.num_elements() as f64),
+        ("fluid_mass_change_relative [-]".to_string(), (rl[9] - r0[9]) / r0[9]),
+        ("fluid_energy_change_relative [-]".to_string(), (rl[15] - r0[15]) / r0[15]),
+        (of_coupling("outside_nodes [-]"), 0.0),
     ];
     for (k, name) in measured.iter().enumerate() {
-        summary.push((name, rl[first_measured + k]));
+        summary.push((name.clone(), rl[first_measured + k]));
     }
     summary.extend([
-        ("steady_reached [-]", 0.0),
-        ("steady_time [s]", t),
-        ("shell_kinetic_energy_peak [J]", peak),
-        ("shell_kinetic_energy_end_over_peak [-]", record.last().unwrap()[1] / peak),
-        ("shell_kinetic_energy_last_quarter_over_peak [-]", quarter / peak),
-        ("mass_flux_out_over_in_window [-]", wout / win),
-        ("mass_balance_window [-]", (wout + stored) / win - 1.0),
+        (of_coupling("steady_reached [-]"), 0.0),
+        (of_coupling("steady_time [s]"), t),
+        (of_shell("kinetic_energy_peak [J]"), peak),
+        (of_shell("kinetic_energy_end_over_peak [-]"), record.last().unwrap()[1] / peak),
+        (of_shell("kinetic_energy_last_quarter_over_peak [-]"), quarter / peak),
+        (of_coupling("mass_flux_out_over_in_window [-]"), wout / win),
+        (of_coupling("mass_balance_window [-]"), (wout + stored) / win - 1.0),
     ]);
     let golden_s = independent_common::Table::read("fixtures/golden/channel_reduced/summary.csv");
     for c in &golden_s.header {
         assert!(summary.iter().any(|(n, _)| n == c), "summary: golden column {c} is not recomputed");
     }
-    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.to_string(), vec![*v])).collect();
+    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.clone(), vec![*v])).collect();
     let worst_s = compare("fixtures/golden/channel_reduced", "summary", &cols);
     eprintln!("channel_reduced: largest relative difference history {worst_h:.2e}, summary {worst_s:.2e}");
 }

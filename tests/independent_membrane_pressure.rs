@@ -5,7 +5,7 @@
 
 mod independent_common;
 use independent_common::shell::{disc, free_edge, Shell, V3};
-use independent_common::{arr, columns, compare, num, scene, SHELL_COLUMNS, TIME_COLUMNS};
+use independent_common::{arr, columns, compare, named, num, scene, SHELL_QUANTITIES, TIME_COLUMNS};
 
 /// Hencky's K by shooting on the Föppl membrane (spec/shell.md), a = E h = q = 1.
 fn hencky_constant(nu: f64) -> f64 {
@@ -56,18 +56,18 @@ fn golden_membrane_pressure_follows_the_written_scheme() {
     let s = scene("membrane_pressure");
     let (end, safety) = (num(&s, "run.end_time").unwrap(), num(&s, "run.safety").unwrap());
     let every = num(&s, "run.history_every").unwrap() as usize;
-    let mesh = &s["shell"]["mesh"];
+    let mesh = &s["shells"][0]["mesh"];
     let a = mesh["radius"].as_float().unwrap();
     let (nq, mq) = (mesh["n"].as_integer().unwrap() as usize, mesh["m"].as_integer().unwrap() as usize);
-    let h = num(&s, "shell.thickness").unwrap();
-    let chg = num(&s, "shell.hourglass").unwrap();
-    let damping = num(&s, "shell.damping").unwrap();
-    let pressure = num(&s, "shell.pressure").unwrap();
-    let probe_at = V3::from_column_slice(&arr(&s, "shell.probe").unwrap());
+    let h = num(&s, "shells.0.thickness").unwrap();
+    let chg = num(&s, "shells.0.hourglass").unwrap();
+    let damping = num(&s, "shells.0.damping").unwrap();
+    let pressure = num(&s, "shells.0.pressure").unwrap();
+    let probe_at = V3::from_column_slice(&arr(&s, "shells.0.probe").unwrap());
     let (young, nu, rho) = (
-        num(&s, "shell.material.young_modulus").unwrap(),
-        num(&s, "shell.material.poisson_ratio").unwrap(),
-        num(&s, "shell.material.density").unwrap(),
+        num(&s, "shells.0.material.young_modulus").unwrap(),
+        num(&s, "shells.0.material.poisson_ratio").unwrap(),
+        num(&s, "shells.0.material.density").unwrap(),
     );
     let (x0, quads) = disc(a, nq, mq);
     let nn = x0.len();
@@ -75,8 +75,8 @@ fn golden_membrane_pressure_follows_the_written_scheme() {
     let mut shell = Shell::new(x0.clone(), quads, young, nu, rho, h, chg);
     shell.damping = damping;
     // The drilling treatment: the tie C44 unless the scene says otherwise (C53).
-    let constraint = s["shell"].get("drill_constraint").and_then(|v| v.as_bool());
-    shell.drilling_from(num(&s, "shell.drill_stiffness"), constraint);
+    let constraint = s["shells"][0].get("drill_constraint").and_then(|v| v.as_bool());
+    shell.drilling_from(num(&s, "shells.0.drill_stiffness"), constraint);
     shell.pressure = pressure;
     for (held, on) in shell.held.iter_mut().zip(free_edge(nn, &shell.quads)) {
         held[0] = on; // pinned: the translations
@@ -108,8 +108,11 @@ fn golden_membrane_pressure_follows_the_written_scheme() {
             break;
         }
     }
-    let names: Vec<&str> =
-        [TIME_COLUMNS, SHELL_COLUMNS, &["shell_probe_ux [m]", "shell_probe_uy [m]", "shell_probe_uz [m]"]].concat();
+    // The shell's columns carry its name in front (spec/scene-format.md, "Column names").
+    let sh = s["shells"][0]["name"].as_str().unwrap();
+    let mut names: Vec<String> = TIME_COLUMNS.iter().map(|c| c.to_string()).collect();
+    names.extend(named(sh, SHELL_QUANTITIES));
+    names.extend(named(sh, &["probe_ux [m]", "probe_uy [m]", "probe_uz [m]"]));
     let cols = columns(&names, &rows);
     let worst_h = compare("fixtures/golden/membrane_pressure", "history", &cols);
 
@@ -123,23 +126,23 @@ fn golden_membrane_pressure_follows_the_written_scheme() {
     let w_c = x[centre].z - x0[centre].z;
     let u = x[probe] - x0[probe];
     let summary = [
-        ("end_time [s]", t),
-        ("steps [-]", steps as f64),
-        ("dt_min [s]", dt_min),
-        ("dt_max [s]", dt_max),
-        ("shell_elements [-]", ne as f64),
-        ("shell_stable_dt_final [s]", shell.stable_dt()),
-        ("shell_max_displacement [m]", shell.max_displacement()),
-        ("shell_hourglass_over_internal [-]", if en_n[1] > 0.0 { en_n[2] / en_n[1] } else { 0.0 }),
-        ("shell_probe_ux [m]", u.x),
-        ("shell_probe_uy [m]", u.y),
-        ("shell_probe_uz [m]", u.z),
-        ("centre_deflection [m]", w_c),
-        ("hencky_deflection [m]", w_h),
-        ("hencky_error_relative [-]", w_c / w_h - 1.0),
-        ("hencky_constant [-]", k),
+        ("end_time [s]".to_string(), t),
+        ("steps [-]".to_string(), steps as f64),
+        ("dt_min [s]".to_string(), dt_min),
+        ("dt_max [s]".to_string(), dt_max),
+        (format!("{sh}_elements [-]"), ne as f64),
+        (format!("{sh}_stable_dt_final [s]"), shell.stable_dt()),
+        (format!("{sh}_max_displacement [m]"), shell.max_displacement()),
+        (format!("{sh}_hourglass_over_internal [-]"), if en_n[1] > 0.0 { en_n[2] / en_n[1] } else { 0.0 }),
+        (format!("{sh}_probe_ux [m]"), u.x),
+        (format!("{sh}_probe_uy [m]"), u.y),
+        (format!("{sh}_probe_uz [m]"), u.z),
+        (format!("{sh}_centre_deflection [m]"), w_c),
+        (format!("{sh}_hencky_deflection [m]"), w_h),
+        (format!("{sh}_hencky_error_relative [-]"), w_c / w_h - 1.0),
+        (format!("{sh}_hencky_constant [-]"), k),
     ];
-    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.to_string(), vec![*v])).collect();
+    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.clone(), vec![*v])).collect();
     let worst_s = compare("fixtures/golden/membrane_pressure", "summary", &cols);
     eprintln!("membrane_pressure: largest relative difference history {worst_h:.2e}, summary {worst_s:.2e}");
 }

@@ -25,24 +25,24 @@
 mod independent_common;
 use independent_common::fluid1d::Column;
 use independent_common::{
-    arr, columns, compare, num, scene, COUPLING_COLUMNS, FLUID_COLUMNS, SHELL_COLUMNS, TIME_COLUMNS,
+    arr, columns, compare, named, num, scene, COUPLING_QUANTITIES, FLUID_COLUMNS, SHELL_QUANTITIES, TIME_COLUMNS,
 };
 
 #[test]
 fn golden_porous_plate_follows_the_written_scheme() {
     let s = scene("porous_plate");
     let (end, safety) = (num(&s, "run.end_time").unwrap(), num(&s, "run.safety").unwrap());
-    let (e, a, b) = (num(&s, "porous.thickness").unwrap(), num(&s, "porous.a").unwrap(), num(&s, "porous.b").unwrap());
-    let mesh = &s["shell"]["mesh"];
+    let (e, a, b) = (num(&s, "couplings.0.porous.thickness").unwrap(), num(&s, "couplings.0.porous.a").unwrap(), num(&s, "couplings.0.porous.b").unwrap());
+    let mesh = &s["shells"][0]["mesh"];
     let g = |k: &str| mesh[k].as_float().or_else(|| mesh[k].as_integer().map(|i| i as f64)).unwrap();
     let (lx, ly, mx, my) = (g("lx"), g("ly"), g("nx") as usize, g("ny") as usize);
-    let z0 = arr(&s, "shell.offset").unwrap()[2];
-    let v0 = arr(&s, "shell.velocity").unwrap()[2];
-    let hs = num(&s, "shell.thickness").unwrap();
+    let z0 = arr(&s, "shells.0.offset").unwrap()[2];
+    let v0 = arr(&s, "shells.0.velocity").unwrap()[2];
+    let hs = num(&s, "shells.0.thickness").unwrap();
     let (young, nu, rho_s) = (
-        num(&s, "shell.material.young_modulus").unwrap(),
-        num(&s, "shell.material.poisson_ratio").unwrap(),
-        num(&s, "shell.material.density").unwrap(),
+        num(&s, "shells.0.material.young_modulus").unwrap(),
+        num(&s, "shells.0.material.poisson_ratio").unwrap(),
+        num(&s, "shells.0.material.density").unwrap(),
     );
     let len = arr(&s, "fluid.grid.lengths").unwrap();
     let nz = num(&s, "fluid.grid.nz").unwrap() as usize;
@@ -212,36 +212,36 @@ fn golden_porous_plate_follows_the_written_scheme() {
             break;
         }
     }
-    let names: Vec<&str> = [
-        TIME_COLUMNS,
-        SHELL_COLUMNS,
-        FLUID_COLUMNS,
-        COUPLING_COLUMNS,
-        &["structure_normal_velocity [m/s]", "closed_form_velocity [m/s]"],
-    ]
-    .concat();
+    // The shell's and the coupling's columns carry their names in front (spec/scene-format.md,
+    // "Column names").
+    let (sh, cp) = (s["shells"][0]["name"].as_str().unwrap(), s["couplings"][0]["name"].as_str().unwrap());
+    let mut names: Vec<String> = TIME_COLUMNS.iter().map(|c| c.to_string()).collect();
+    names.extend(named(sh, SHELL_QUANTITIES));
+    names.extend(FLUID_COLUMNS.iter().map(|c| c.to_string()));
+    names.extend(named(cp, COUPLING_QUANTITIES));
+    names.extend(named(cp, &["structure_normal_velocity [m/s]", "closed_form_velocity [m/s]"]));
     let cols = columns(&names, &rows);
     let worst_h = compare("fixtures/golden/porous_plate", "history", &cols);
 
     let lastrow = rows.last().unwrap();
     let max_err = rows.iter().map(|r| (r[22] - r[23]).abs() / v0.abs()).fold(0.0, f64::max);
     let summary = [
-        ("end_time [s]", t),
-        ("steps [-]", steps as f64),
-        ("dt_min [s]", dt_min),
-        ("dt_max [s]", dt_max),
-        ("shell_elements [-]", (mx * my) as f64),
-        ("shell_stable_dt_final [s]", shell_dt),
-        ("shell_max_displacement [m]", lastrow[8]),
-        ("shell_hourglass_over_internal [-]", 0.0),
-        ("fluid_elements [-]", nz as f64),
-        ("fluid_mass_change_relative [-]", (lastrow[9] - rows[0][9]) / rows[0][9]),
-        ("fluid_energy_change_relative [-]", (lastrow[15] - e0) / e0),
-        ("coupling_outside_nodes [-]", 0.0),
-        ("decay_explicit_limit [s]", 2.0 * plate_mass / (lx * ly * e * (a + 2.0 * b * v0.abs()))),
-        ("decay_max_error_relative [-]", max_err),
+        ("end_time [s]".to_string(), t),
+        ("steps [-]".to_string(), steps as f64),
+        ("dt_min [s]".to_string(), dt_min),
+        ("dt_max [s]".to_string(), dt_max),
+        (format!("{sh}_elements [-]"), (mx * my) as f64),
+        (format!("{sh}_stable_dt_final [s]"), shell_dt),
+        (format!("{sh}_max_displacement [m]"), lastrow[8]),
+        (format!("{sh}_hourglass_over_internal [-]"), 0.0),
+        ("fluid_elements [-]".to_string(), nz as f64),
+        ("fluid_mass_change_relative [-]".to_string(), (lastrow[9] - rows[0][9]) / rows[0][9]),
+        ("fluid_energy_change_relative [-]".to_string(), (lastrow[15] - e0) / e0),
+        (format!("{cp}_outside_nodes [-]"), 0.0),
+        (format!("{cp}_decay_explicit_limit [s]"), 2.0 * plate_mass / (lx * ly * e * (a + 2.0 * b * v0.abs()))),
+        (format!("{cp}_decay_max_error_relative [-]"), max_err),
     ];
-    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.to_string(), vec![*v])).collect();
+    let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.clone(), vec![*v])).collect();
     let worst_s = compare("fixtures/golden/porous_plate", "summary", &cols);
     eprintln!("porous_plate: largest relative difference history {worst_h:.2e}, summary {worst_s:.2e}");
 }

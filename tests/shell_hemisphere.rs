@@ -74,11 +74,11 @@ fn pressurised_hemisphere_comes_to_rest_in_its_vtk_series() {
     let (mean, worst, vmax) = last;
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    let ke = column(&history, "shell_kinetic_energy [J]");
+    let ke = column(&history, "hemisphere_kinetic_energy [J]");
     let peak = ke.iter().cloned().fold(0.0, f64::max);
     let rest = ke.last().unwrap() / peak;
-    let hg = column(&summary, "shell_hourglass_over_internal [-]")[0];
-    let pole = column(&summary, "shell_probe_uz [m]")[0];
+    let hg = column(&summary, "hemisphere_hourglass_over_internal [-]")[0];
+    let pole = column(&summary, "hemisphere_probe_uz [m]")[0];
     eprintln!(
         "hemisphere 768 elements, {} frames: pole {pole:.5e} m against {dr:.5e} ({:+.2} %), mean radial growth {:+.2} %, \
          worst node {:.2} %, last frame max |v| {vmax:.1e} m/s, kinetic/peak {rest:.1e}, hourglass/internal {hg:.1e}",
@@ -127,9 +127,9 @@ fn pushed_fabric_scene_is_bounded_in_its_vtk_series() {
         sxx = s.chunks(3).map(|c| c[0]).sum::<f64>() / (s.len() / 3) as f64;
     }
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
-    let ke = column(&history, "shell_kinetic_energy [J]");
+    let ke = column(&history, "fabric_kinetic_energy [J]");
     let rest = ke.last().unwrap() / ke.iter().cloned().fold(0.0, f64::max);
-    let hg = column(&std::fs::read_to_string(out.join("summary.csv")).unwrap(), "shell_hourglass_over_internal [-]")[0];
+    let hg = column(&std::fs::read_to_string(out.join("summary.csv")).unwrap(), "fabric_hourglass_over_internal [-]")[0];
     eprintln!(
         "fabric_wrinkle, {} frames: largest displacement {umax:.4e} m (residual-stiffness statics {statics:.4e} m), \
          mean sigma_xx {sxx:.4e} Pa against -F/(W h) = {:.4e} Pa, kinetic/peak {rest:.1e}, hourglass/internal {hg:.3}",

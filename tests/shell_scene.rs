@@ -16,7 +16,7 @@ fn a_shell_scene_builds_only_a_shell() {
     let model = run::Model::build(&scene).unwrap();
     let names: Vec<&str> = model.parts().iter().map(|p| p.name()).collect();
     assert!(model.couplings.is_empty());
-    assert_eq!(names, ["shell"]);
+    assert_eq!(names, ["membrane"]);
 }
 
 #[test]
@@ -29,22 +29,22 @@ fn membrane_scene_runs_against_hencky() {
     let h = r.headers().unwrap().clone();
     let row = r.records().next().unwrap().unwrap();
     let get = |name: &str| row[h.iter().position(|c| c == name).unwrap()].parse::<f64>().unwrap();
-    let err = get("hencky_error_relative [-]");
+    let err = get("membrane_hencky_error_relative [-]");
     eprintln!(
         "centre {:.6} m, Hencky {:.6} m, error {:+.3} %",
-        get("centre_deflection [m]"),
-        get("hencky_deflection [m]"),
+        get("membrane_centre_deflection [m]"),
+        get("membrane_hencky_deflection [m]"),
         100.0 * err
     );
     // The band for Hencky's solution.
     assert!(err.abs() < 0.03, "{err}");
-    assert!(get("shell_hourglass_over_internal [-]") < 0.1);
+    assert!(get("membrane_hourglass_over_internal [-]") < 0.1);
 
     // The automatic step never exceeds the element estimate of its step.
     let mut r = csv::Reader::from_path(out.join("history.csv")).unwrap();
     let h = r.headers().unwrap().clone();
     let (dt, est) =
-        (h.iter().position(|c| c == "dt [s]").unwrap(), h.iter().position(|c| c == "shell_stable_dt [s]").unwrap());
+        (h.iter().position(|c| c == "dt [s]").unwrap(), h.iter().position(|c| c == "membrane_stable_dt [s]").unwrap());
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     for w in rows.windows(2) {
         // dt of a row was chosen from the estimate at the start of its step: the previous row's.
@@ -52,9 +52,9 @@ fn membrane_scene_runs_against_hencky() {
         assert!(d <= e * (1.0 + 1e-12), "dt {d} above the estimate {e}");
     }
 
-    let png = std::fs::read(out.join("profile.png")).unwrap();
+    let png = std::fs::read(out.join("membrane_profile.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
-    let profile = std::fs::read_to_string(out.join("profile.csv")).unwrap();
+    let profile = std::fs::read_to_string(out.join("membrane_profile.csv")).unwrap();
     assert!(profile.starts_with("radius [m],deflection [m],hencky_deflection [m]"));
     let frames: Vec<_> = std::fs::read_dir(out.join("vtk")).unwrap().map(|e| e.unwrap().path()).collect();
     assert!(frames.len() >= 2, "{frames:?}");

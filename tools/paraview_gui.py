@@ -1,5 +1,5 @@
 """Open the pressurised hemisphere's VTK series in the ParaView GUI itself (not pvpython), as a user
-would with File > Open on the grouped `shell_..vtk`, render the last frame warped by its
+would with File > Open on the grouped `hemisphere_..vtk` (the shell part's name; PART= another), render the last frame warped by its
 displacement and save a screenshot of the GUI's render view:
 
     porous-fsi run fixtures/scenes/hemisphere_pressure.toml --out OUT
@@ -16,7 +16,8 @@ from paraview.simple import *  # noqa: F403
 
 vtk_dir = os.environ.get("VTK_DIR", "OUT/vtk")
 png = os.environ.get("PNG", "hemisphere_gui.png")
-files = sorted(glob.glob(os.path.join(vtk_dir, "shell_*.vtk")))
+part = os.environ.get("PART", "hemisphere")
+files = sorted(glob.glob(os.path.join(vtk_dir, f"{part}_*.vtk")))
 src = OpenDataFile(files)
 Show(src)
 print("GUI source:", src.GetXMLName(), "time steps:", len(src.TimestepValues))

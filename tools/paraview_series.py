@@ -1,7 +1,7 @@
-"""Open a shell VTK series (DIR/vtk/shell_NNNN.vtk) in ParaView headless, report every frame and
+"""Open a shell VTK series (DIR/vtk/PART_NNNN.vtk, PART the shell's name, default hemisphere) in ParaView headless, report every frame and
 render the last one, warped by its displacement, to a PNG.
 
-    xvfb-run -a -s "-screen 0 1280x1024x24" pvpython tools/paraview_series.py OUT/vtk shell.png [scale]
+    xvfb-run -a -s "-screen 0 1280x1024x24" pvpython tools/paraview_series.py OUT/vtk shell.png [scale] [part]
 
 (Debian's ParaView renders through X: without a display, under Xvfb as here; Mesa's llvmpipe is
 enough). Not run by CI: ParaView is an optional
@@ -16,10 +16,11 @@ from paraview.simple import *  # noqa: F403
 
 vtk_dir, png = sys.argv[1], sys.argv[2]
 scale = float(sys.argv[3]) if len(sys.argv) > 3 else 100.0
-files = sorted(glob.glob(os.path.join(vtk_dir, "shell_*.vtk")))
+part = sys.argv[4] if len(sys.argv) > 4 else "hemisphere"
+files = sorted(glob.glob(os.path.join(vtk_dir, f"{part}_*.vtk")))
 if not files:
-    sys.exit(f"no shell_*.vtk in {vtk_dir}")
-# The GUI groups shell_0000.vtk, shell_0001.vtk, ... into this one time-dependent reader.
+    sys.exit(f"no {part}_*.vtk in {vtk_dir}")
+# The GUI groups hemisphere_0000.vtk, hemisphere_0001.vtk, ... into this one time-dependent reader.
 # The view first: Debian's build fails to make its GL context current if the pipeline ran before.
 view = GetActiveViewOrCreate("RenderView")
 reader = LegacyVTKReader(FileNames=files)

@@ -9,21 +9,22 @@ use crate::fluid::{BoundarySpec, Fluid};
 use crate::shell::Shell;
 use nalgebra::Vector3;
 
-/// The names of [`Membrane::row`], with units.
+/// The quantities of [`Membrane::row`], with units; the columns carry the coupling's name in front
+/// (`membrane_flow_pressure_drop [Pa]`, spec/scene-format.md "Column names").
 pub const COLUMNS: [&str; 14] = [
     "permeability_velocity [m/s]",
     "permeability_velocity_mass [m/s]",
-    "membrane_pressure_drop [Pa]",
-    "membrane_force_over_section [Pa]",
-    "membrane_drag_over_area [Pa]",
+    "pressure_drop [Pa]",
+    "force_over_section [Pa]",
+    "drag_over_area [Pa]",
     "ergun_at_permeability_velocity [Pa]",
-    "membrane_area [m^2]",
+    "area [m^2]",
     "mass_flux_in [kg/s]",
     "mass_flux_out [kg/s]",
-    "membrane_projected_area [m^2]",
+    "projected_area [m^2]",
     "ergun_nodal_over_section [Pa]",
     "permeability_velocity_spread [m/s]",
-    "coupling_sweeps [-]",
+    "sweeps [-]",
     "permeability_velocity_drag [m/s]",
 ];
 

@@ -199,27 +199,19 @@ impl CouplingPart {
         }
     }
 
-    /// A column of the single `[coupling]` as this coupling's: `coupling_X` → `NAME_X`, another
-    /// `X` → `NAME_X` (unchanged for the coupling named `coupling`); `shell_X` → `SHELL_X`.
-    fn column(&self, legacy: &str) -> String {
-        if let Some(rest) = legacy.strip_prefix("shell_") {
+    /// This coupling's column of the quantity `q`: `NAME_q`, a leading `coupling_` taken off
+    /// (`coupling_force_x [N]` → `NAME_force_x [N]`); a quantity of its shell, `shell_X`, as that
+    /// shell's column `SHELL_X` (spec/scene-format.md, "Column names").
+    fn column(&self, q: &str) -> String {
+        if let Some(rest) = q.strip_prefix("shell_") {
             return format!("{}_{rest}", self.shell_name);
         }
-        match legacy.strip_prefix("coupling_") {
-            Some(rest) => format!("{}_{rest}", self.name),
-            None if self.name == "coupling" => legacy.to_string(),
-            None => format!("{}_{legacy}", self.name),
-        }
+        format!("{}_{}", self.name, q.strip_prefix("coupling_").unwrap_or(q))
     }
 
-    /// An output file of this coupling: `decay.csv` for the coupling named `coupling`, else
-    /// `NAME_decay.csv`.
-    fn file(&self, legacy: &str) -> String {
-        if self.name == "coupling" {
-            legacy.to_string()
-        } else {
-            format!("{}_{legacy}", self.name)
-        }
+    /// An output file of this coupling: `NAME_decay.csv`.
+    fn file(&self, what: &str) -> String {
+        format!("{}_{what}", self.name)
     }
 
     pub fn history_columns(&self) -> Vec<String> {

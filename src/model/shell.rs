@@ -31,14 +31,10 @@ impl ShellPart {
         Ok(Self { name: name.to_string(), shell, probe, reference: spec.reference, step: 0 })
     }
 
-    /// A column of the single `[shell]` as this part's: `shell_X` → `NAME_X`, and another `X` →
-    /// `NAME_X` (unchanged for the part named `shell`, so that its columns stay as they were).
-    fn column(&self, legacy: &str) -> String {
-        match legacy.strip_prefix("shell_") {
-            Some(rest) => format!("{}_{rest}", self.name),
-            None if self.name == "shell" => legacy.to_string(),
-            None => format!("{}_{legacy}", self.name),
-        }
+    /// This part's column of the quantity `q`: `NAME_q`, a leading `shell_` taken off
+    /// (`shell_kinetic_energy [J]` → `canopy_kinetic_energy [J]`; spec/scene-format.md, "Column names").
+    fn column(&self, q: &str) -> String {
+        format!("{}_{}", self.name, q.strip_prefix("shell_").unwrap_or(q))
     }
 
     /// The step after the internal forces of a coupled step ([`super::Model::step`]), then the
@@ -49,13 +45,9 @@ impl ShellPart {
         self.shell.check_state(step)
     }
 
-    /// An output file of this part: `profile.csv` for the part named `shell`, else `NAME_profile.csv`.
-    fn file(&self, legacy: &str) -> String {
-        if self.name == "shell" {
-            legacy.to_string()
-        } else {
-            format!("{}_{legacy}", self.name)
-        }
+    /// An output file of this part: `NAME_profile.csv`.
+    fn file(&self, what: &str) -> String {
+        format!("{}_{what}", self.name)
     }
 
     fn max_displacement(&self) -> f64 {

@@ -164,7 +164,7 @@ pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> 
             None => f64::NAN,
         };
         let s = |n: &str| out.summary.column(n).map_or(f64::NAN, |c| c[0]);
-        let (v, dp) = (s("permeability_velocity [m/s]"), s("membrane_force_over_section [Pa]"));
+        let (v, dp) = (s("membrane_flow_permeability_velocity [m/s]"), s("membrane_flow_force_over_section [Pa]"));
         let ergun = layer.pressure_drop(v);
         // Ergun's own difference at the experimental point's velocity (the validation's yardstick).
         let ergun_exp = layer.pressure_drop(r.permeability_velocity);
@@ -183,7 +183,7 @@ pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> 
             s("dt_min [s]"),
             s("dt_max [s]"),
             s("steps [-]"),
-            if s("steady_reached [-]") == 1.0 { s("steady_time [s]") } else { f64::NAN },
+            if s("membrane_flow_steady_reached [-]") == 1.0 { s("membrane_flow_steady_time [s]") } else { f64::NAN },
             wall,
             unstable_at,
         ]);

@@ -84,33 +84,40 @@ pub fn scene(name: &str) -> toml::Value {
     toml::Value::Table(toml::from_str::<toml::Table>(&text).unwrap())
 }
 
-/// A number at a dotted path (integers read as numbers); None when absent.
-pub fn num(v: &toml::Value, path: &str) -> Option<f64> {
+/// The value at a dotted path, a number a list's index (`shells.0.thickness`); None when absent.
+pub fn at<'a>(v: &'a toml::Value, path: &str) -> Option<&'a toml::Value> {
     let mut cur = v;
     for k in path.split('.') {
-        cur = cur.get(k)?;
+        cur = match k.parse::<usize>() {
+            Ok(i) => cur.get(i)?,
+            Err(_) => cur.get(k)?,
+        };
     }
+    Some(cur)
+}
+
+/// A number at a dotted path (integers read as numbers); None when absent.
+pub fn num(v: &toml::Value, path: &str) -> Option<f64> {
+    let cur = at(v, path)?;
     cur.as_float().or_else(|| cur.as_integer().map(|i| i as f64))
 }
 
 pub fn arr(v: &toml::Value, path: &str) -> Option<Vec<f64>> {
-    let mut cur = v;
-    for k in path.split('.') {
-        cur = cur.get(k)?;
-    }
+    let cur = at(v, path)?;
     Some(cur.as_array()?.iter().map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)).unwrap()).collect())
 }
 /// The history columns each part writes, as spec/scene-format.md and the part pages name them, in
-/// the order of the row (time and Δt first, then shell, fluid, coupling).
+/// the order of the row (time and Δt first, then shell, fluid, coupling). A shell's and a
+/// coupling's columns carry the part's name in front ("Column names").
 pub const TIME_COLUMNS: &[&str] = &["time [s]", "dt [s]"];
-pub const SHELL_COLUMNS: &[&str] = &[
-    "shell_stable_dt [s]",
-    "shell_kinetic_energy [J]",
-    "shell_internal_energy [J]",
-    "shell_hourglass_energy [J]",
-    "shell_external_work [J]",
-    "shell_damped_energy [J]",
-    "shell_max_displacement [m]",
+pub const SHELL_QUANTITIES: &[&str] = &[
+    "stable_dt [s]",
+    "kinetic_energy [J]",
+    "internal_energy [J]",
+    "hourglass_energy [J]",
+    "external_work [J]",
+    "damped_energy [J]",
+    "max_displacement [m]",
 ];
 pub const FLUID_COLUMNS: &[&str] = &[
     "fluid_mass [kg]",
@@ -122,17 +129,17 @@ pub const FLUID_COLUMNS: &[&str] = &[
     "fluid_total_energy [J]",
     "fluid_stable_dt [s]",
 ];
-pub const COUPLING_COLUMNS: &[&str] = &[
-    "coupling_force_x [N]",
-    "coupling_force_y [N]",
-    "coupling_force_z [N]",
-    "coupling_active [-]",
-    "coupling_stable_dt [s]",
-];
+pub const COUPLING_QUANTITIES: &[&str] =
+    &["force_x [N]", "force_y [N]", "force_z [N]", "active [-]", "stable_dt [s]"];
+
+/// `part`'s columns of `quantities`: `PART_quantity`.
+pub fn named(part: &str, quantities: &[&str]) -> Vec<String> {
+    quantities.iter().map(|q| format!("{part}_{q}")).collect()
+}
 
 /// Named columns of row-major `rows` (`names[j]` is entry j of every row), for [`compare`].
-pub fn columns(names: &[&str], rows: &[Vec<f64>]) -> Vec<(String, Vec<f64>)> {
-    names.iter().enumerate().map(|(j, c)| (c.to_string(), rows.iter().map(|r| r[j]).collect())).collect()
+pub fn columns<S: AsRef<str>>(names: &[S], rows: &[Vec<f64>]) -> Vec<(String, Vec<f64>)> {
+    names.iter().enumerate().map(|(j, c)| (c.as_ref().to_string(), rows.iter().map(|r| r[j]).collect())).collect()
 }
 
 pub mod fluid1d;
