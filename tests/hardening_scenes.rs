@@ -42,23 +42,23 @@ const CASES: &[Case] = &[
     // Extra (or missing) array elements: refused, never dropped.
     case("sod_x", "lengths = [1.0, 0.005, 0.005]", "lengths = [1, 0.005, 0.005, 1]", &["`fluid.grid.lengths`", "4 elements", "exactly 3"]),
     case("sod_x", "lengths = [1.0, 0.005, 0.005]", "lengths = [1, 0.005]", &["`fluid.grid.lengths`", "exactly 3"]),
-    case("porous_plate", "velocity = [0.0, 0.0, 2.7]", "velocity = [0, 0, 0, 7]", &["`shell.velocity`", "exactly 3"]),
-    case("porous_plate", "offset = [0.0, 0.0, 1.0]", "offset = [0, 0, 1, 2]", &["`shell.offset`", "exactly 3"]),
-    case("membrane_pressure", "probe = [0.0, 0.0, 0.0]", "probe = [0, 0, 0, 0]", &["`shell.probe`", "exactly 3"]),
-    case("membrane_pressure", "probe = [0.0, 0.0, 0.0]", "probe = [nan, 0, 0]", &["`shell.probe[0]`", "NaN", "finite"]),
+    case("porous_plate", "velocity = [0.0, 0.0, 2.7]", "velocity = [0, 0, 0, 7]", &["`shells[0].velocity`", "exactly 3"]),
+    case("porous_plate", "offset = [0.0, 0.0, 1.0]", "offset = [0, 0, 1, 2]", &["`shells[0].offset`", "exactly 3"]),
+    case("membrane_pressure", "probe = [0.0, 0.0, 0.0]", "probe = [0, 0, 0, 0]", &["`shells[0].probe`", "exactly 3"]),
+    case("membrane_pressure", "probe = [0.0, 0.0, 0.0]", "probe = [nan, 0, 0]", &["`shells[0].probe[0]`", "NaN", "finite"]),
     case("sod_x", "min = [0.5, -inf, -inf]", "min = [0.5, -inf, -inf, 3]", &["`fluid.regions[0].min`", "exactly 3"]),
     case("sod_x", "min = [0.5, -inf, -inf]", "min = [nan, -inf, -inf]", &["`fluid.regions[0].min[0]`", "NaN"]),
     case("sheet_decay", "a = 1599174.0         # kg m^-3 s^-1 (the paper prints kg m^-2 s^-1; see spec/closures.md)\nb = 480514.0          # kg m^-4 (the paper prints kg m^-3)", "fit_points = [[1, 100, 3], [2, 300]]", &["`porous.fit_points[0]`", "exactly 2"]),
     // Misleading messages of the parse stage.
     case("sheet_decay", "area = 1.0 ", "area = 1.0\narea = 2.0 ", &["`sheet.area`", "given twice"]),
-    case("membrane_pressure", "n = 8, m = 6 }", "n = 8, m = 6, q = 1 }", &["`shell.mesh.q`", "unknown key", "radius, n, m"]),
-    case("membrane_pressure", "mesh = { kind = \"disc\", radius = 0.5, n = 8, m = 6 }", "mesh = \"disc\"", &["`shell.mesh`", "\"rectangle\"", "\"disc\""]),
+    case("membrane_pressure", "n = 8, m = 6 }", "n = 8, m = 6, q = 1 }", &["`shells[0].mesh.q`", "unknown key", "radius, n, m"]),
+    case("membrane_pressure", "mesh = { kind = \"disc\", radius = 0.5, n = 8, m = 6 }", "mesh = \"disc\"", &["`shells[0].mesh`", "\"rectangle\"", "\"disc\""]),
     case("sod_x", "advection = \"van_leer\"", "advection = 2", &["`fluid.advection`", "\"donor\"", "\"van_leer\""]),
     case("sod_x", "nx = 200", "nx = -1", &["`fluid.grid.nx` = -1:", "whole number"]),
     case("sod_x", "nx = 200", "nx = 99999999999999999999999", &["line ", "`fluid.grid.nx`", "out of range"]),
     case("sheet_decay", "area = 1.0 ", "area = 1e308 ", &["`sheet.area` = 1e308", "finite and > 0"]),
     case("sheet_decay", "area = 1.0 ", "area = 1e400 ", &["`sheet.area` = 1e400", "overflows"]),
-    case("membrane_pressure", "dofs = \"pinned\"", "dofs = \"pinned\"\ncolour = 1", &["`shell.fix[0].colour`", "unknown key"]),
+    case("membrane_pressure", "dofs = \"pinned\"", "dofs = \"pinned\"\ncolour = 1", &["`shells[0].fix[0].colour`", "unknown key"]),
     case("sheet_decay", "[scene]", "[output]\nmax_bytes = -1\n[scene]", &["`output.max_bytes` = -1"]),
     // Bad initial states are bad input (exit 2), not an unstable run.
     case("sod_x", "p = 1.0", "p = 1e308", &["`fluid.initial`", "p = inf", "p > 0"]),
@@ -141,7 +141,7 @@ fn encoding_and_memory_limit() {
     let (code, err, wrote) = run_env(text.as_bytes(), &[("POROUS_FSI_MEMORY_LIMIT", "1e9")]);
     assert_eq!(code, 2, "{err}");
     assert!(!wrote);
-    assert!(err.contains("`shell.mesh`") && err.contains("9000000 elements") && err.contains("GB"), "{err}");
+    assert!(err.contains("`shells[0].mesh`") && err.contains("9000000 elements") && err.contains("GB"), "{err}");
 }
 
 /// Sod's automatic step shrinks as the shock forms: estimated 95 steps, taken 226. With

@@ -68,10 +68,10 @@ fn membrane_scene_runs_against_hencky() {
 fn bad_shell_sections_are_refused() {
     let text = std::fs::read_to_string(SCENE).unwrap();
     for (bad, fragment) in [
-        (text.replace("n = 8, m = 6", "n = 7, m = 6"), "`shell.mesh.n` = 7"),
-        (text.replace("poisson_ratio = 0.3 ", "poisson_ratio = 0.7 "), "`shell.material.poisson_ratio` = 0.7"),
-        (text.replace("points = 1 ", "points = 9 "), "`shell.points` = 9"),
-        (text.replace("points = 1 ", "drill_stiffness = -1\npoints = 1 "), "`shell.drill_stiffness` = -1"),
+        (text.replace("n = 8, m = 6", "n = 7, m = 6"), "`shells[0].mesh.n` = 7"),
+        (text.replace("poisson_ratio = 0.3 ", "poisson_ratio = 0.7 "), "`shells[0].material.poisson_ratio` = 0.7"),
+        (text.replace("points = 1 ", "points = 9 "), "`shells[0].points` = 9"),
+        (text.replace("points = 1 ", "drill_stiffness = -1\npoints = 1 "), "`shells[0].drill_stiffness` = -1"),
         (text.replace("kind = \"disc\"", "kind = \"sphere\""), "sphere"),
         (
             text.replace("boundary = true", "boundary = true\nmin = [0, 0, 0]\nmax = [1, 1, 1]"),
@@ -79,7 +79,7 @@ fn bad_shell_sections_are_refused() {
         ),
         (
             text.replace("boundary = true", "min = [5, 5, 5]\nmax = [6, 6, 6]").replace("reference = \"hencky\"", ""),
-            "`shell.fix[0]` = a selection with no node",
+            "`shells[0].fix[0]` = a selection with no node",
         ),
     ] {
         let dir = tempfile::tempdir().unwrap();

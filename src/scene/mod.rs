@@ -81,14 +81,34 @@ fn deserialize(text: &str, path: &Path) -> Result<Scene> {
     })
 }
 
+/// Marks a message of a table read inside an entry (a `[[shells]]` entry): the path inside it
+/// between two marks, then serde's message ([`syntax_error`] takes them apart).
+const INNER: char = '\u{1}';
+
+/// The message of an error at `path` inside an entry, for [`syntax_error`].
+pub(crate) fn inner_error(path: &str, message: &str) -> String {
+    let path = if path == "." { "" } else { path };
+    format!("{INNER}{path}{INNER}{message}")
+}
+
 /// A parse-stage error: the parser's message turned into key path, value and what is allowed.
 fn syntax_error(text: &str, path: &Path, e: &toml::de::Error, key: Option<String>) -> Error {
-    let span = e.span();
-    let key = match key.as_deref() {
+    let mut span = e.span();
+    let mut key = match key.as_deref() {
         None | Some(".") | Some("") => String::new(),
         Some(k) => k.to_string(),
     };
-    let field = classify(text, span.clone(), &key, e.message().trim());
+    let mut message = e.message().trim();
+    // An error inside an entry: its own path appended; the span is the entry's, so the key is
+    // found in the text instead.
+    if let Some((inner, rest)) = message.strip_prefix(INNER).and_then(|m| m.split_once(INNER)) {
+        if !inner.is_empty() {
+            key = if key.is_empty() { inner.to_string() } else { format!("{key}.{inner}") };
+        }
+        message = rest.trim();
+        span = None;
+    }
+    let field = classify(text, span.clone(), &key, message);
     let location = match span {
         Some(s) => Some(locate::line_column(text, s.start)),
         // Some errors come without a span: find the key in the text instead.
@@ -118,14 +138,49 @@ fn table_above(text: &str, offset: usize) -> String {
 
 /// The choices of an enum, learnt by parsing the scene again with `replacement` at `span`: serde
 /// then names every variant it knows in an `unknown variant` message.
-fn choices(text: &str, span: &Option<std::ops::Range<usize>>, replacement: &str) -> Option<String> {
-    let s = span.as_ref()?;
-    let probe = format!("{}{replacement}{}", text.get(..s.start)?, text.get(s.end..)?);
+/// Without a span, the value at the key path `key` is replaced instead.
+fn choices(text: &str, span: &Option<std::ops::Range<usize>>, key: &str, replacement: &str) -> Option<String> {
+    let probe = match span {
+        Some(s) => format!("{}{replacement}{}", text.get(..s.start)?, text.get(s.end..)?),
+        None => replaced_at(text, key, replacement)?,
+    };
     let de = toml::de::Deserializer::parse(&probe).ok()?;
     let err = serde_path_to_error::deserialize::<_, Scene>(de).err()?;
     let m = err.inner().message().to_string();
     let (_, expected) = m.split_once("unknown variant `?`, expected ")?;
     Some(expected.trim().replace('`', "\""))
+}
+
+/// `text` with the value at the key path `key` (`shells[0].mesh`) replaced by `replacement`.
+fn replaced_at(text: &str, key: &str, replacement: &str) -> Option<String> {
+    let mut doc: toml::Value = toml::Value::Table(text.parse::<toml::Table>().ok()?);
+    let new: toml::Value = format!("x = {replacement}").parse::<toml::Table>().ok()?.remove("x")?;
+    let mut cur = &mut doc;
+    for part in key.split('.') {
+        let (name, index) = match part.split_once('[') {
+            Some((n, i)) => (n, Some(i.trim_end_matches(']').parse::<usize>().ok()?)),
+            None => (part, None),
+        };
+        cur = cur.get_mut(name)?;
+        if let Some(i) = index {
+            cur = cur.get_mut(i)?;
+        }
+    }
+    *cur = new;
+    toml::to_string(&doc).ok()
+}
+
+/// The length the array at `key` takes, learnt by parsing the scene again with arrays of zeros
+/// there (an entry's table read below the parser says only "fewer elements").
+fn wanted_length(text: &str, key: &str) -> Option<String> {
+    (1..=8).find_map(|n| {
+        let probe = replaced_at(text, key, &format!("[{}]", vec!["0"; n].join(", ")))?;
+        let de = toml::de::Deserializer::parse(&probe).ok()?;
+        match serde_path_to_error::deserialize::<_, Scene>(de) {
+            Err(e) if e.inner().message().contains("invalid length") => None,
+            _ => Some(n.to_string()),
+        }
+    })
 }
 
 /// serde's description of a found value without its markup: `integer `-1`` → `-1`.
@@ -175,7 +230,7 @@ fn classify(text: &str, span: Option<std::ops::Range<usize>>, key: &str, message
             "f64" => "a number".to_string(),
             "u64" | "usize" => format!("a whole number from 0 to {}", u64::MAX),
             "a boolean" => "true or false".to_string(),
-            x if x.starts_with("internally tagged enum") => match choices(text, &span, "{ kind = \"?\" }") {
+            x if x.starts_with("internally tagged enum") => match choices(text, &span, key, "{ kind = \"?\" }") {
                 Some(c) => format!("a table {{ kind = {c}, ... }} (keys in spec/scene-format.md)"),
                 None => "a table { kind = ..., ... } (keys in spec/scene-format.md)".to_string(),
             },
@@ -188,7 +243,11 @@ fn classify(text: &str, span: Option<std::ops::Range<usize>>, key: &str, message
         return FieldError::new(key, value, allowed);
     }
     if let Some(n) = head.strip_prefix("invalid length ") {
-        let want = expected.and_then(|x| x.strip_prefix("an array of length ")).unwrap_or("?");
+        let want = expected
+            .and_then(|x| x.strip_prefix("an array of length "))
+            .map(str::to_string)
+            .or_else(|| wanted_length(text, key))
+            .unwrap_or_else(|| "?".into());
         let value = written(text, &span).map_or(format!("{n} elements"), |w| format!("{w} ({n} elements)"));
         return FieldError::new(key, value, format!("exactly {want} elements"));
     }
@@ -201,7 +260,7 @@ fn classify(text: &str, span: Option<std::ops::Range<usize>>, key: &str, message
     }
     if head.contains("wanted string or table") {
         let value = written(text, &span).map_or("(this value)".to_string(), |w| format!("{w} (wrong type)"));
-        let allowed = choices(text, &span, "\"?\"")
+        let allowed = choices(text, &span, key, "\"?\"")
             .map_or("a string naming a choice (spec/scene-format.md)".into(), |c| format!("one of {c}"));
         return FieldError::new(key, value, allowed);
     }

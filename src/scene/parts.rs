@@ -33,7 +33,10 @@ impl<'de> Deserialize<'de> for NamedShell {
             }
             None => return Err(D::Error::missing_field("name")),
         };
-        let spec = ShellSpec::deserialize(toml::Value::Table(table)).map_err(|e| D::Error::custom(e.message()))?;
+        // The entry's own keys are read here, below the document's parser: their path inside the
+        // entry goes up with the message, so that the error names the key (`shells[0].velocity`).
+        let spec = serde_path_to_error::deserialize::<_, ShellSpec>(toml::Value::Table(table))
+            .map_err(|e| D::Error::custom(super::inner_error(&e.path().to_string(), e.inner().message())))?;
         Ok(Self { name, spec })
     }
 }
