@@ -445,3 +445,99 @@ fn a_cable_above_its_stable_step_is_refused_or_stopped() {
         assert!(err.contains("line_2"), "{err} does not name the cable");
     }
 }
+
+/// The implicit drag's predictor of the shell's v* (C60) sees a tied cable's load of the step:
+/// one coupled step of a screen whose centre node a taut cable pulls (1 N, about 4 times that
+/// node's drag) gives the same shell velocities and coupling force as the same screen with the
+/// cable's load put on that node as a `[[shells.force]]` load (which the predictor reads) and the
+/// cable's tied mass added to it. A predictor blind to the cable (its load added only in the
+/// update) would give a drag impulse for the wrong v*; the load's own effect on the drag is
+/// checked to be large, so that the comparison can fail.
+#[test]
+fn the_implicit_drag_predictor_sees_a_tied_cables_load() {
+    let screen = |extra: &str| {
+        format!(
+            r#"
+[run]
+end_time = 1.0e-3
+
+[fluid]
+grid = {{ lengths = [0.05, 0.05, 2.0], nx = 1, ny = 1, nz = 40 }}
+boundaries = {{ x_min = "periodic", x_max = "periodic", y_min = "periodic", y_max = "periodic", z_min = "periodic", z_max = "periodic" }}
+initial = {{ rho = 1.29, p = 109673.04, velocity = [0.0, 0.0, 2.0] }}
+
+[[shells]]
+name = "screen"
+mesh = {{ kind = "rectangle", lx = 0.05, ly = 0.05, nx = 2, ny = 2 }}
+offset = [0.0, 0.0, 0.8]
+thickness = 1.016e-4
+points = 1
+material = {{ young_modulus = 0.4309e9, poisson_ratio = 0.3, density = 533.77 }}
+{extra}
+
+[[couplings]]
+name = "screen_flow"
+shell = "screen"
+drag_update = "implicit"
+porous = {{ thickness = 1.016e-4, a = 1599174.0, b = 480514.0 }}
+"#
+        )
+    };
+    let cable = r#"
+[[cables]]
+name = "tail"
+line = { a = [0.025, 0.025, 0.8], b = [0.025, 0.025, 0.6], elements = 1 }
+young = 1.0e8
+area = 1.0e-6
+density = 1000.0
+prestrain = 0.01
+fixed = [1]
+ties = [{ node = 0, shell = "screen", near = [0.025, 0.025, 0.8] }]
+"#;
+    let build = |text: &str| Scene::parse(text, Path::new("screen.toml")).unwrap().take_model().unwrap();
+    let with_cable = screen("") + cable;
+    let mut a = build(&with_cable);
+    let centre = a.shells[0].shell.x.iter().position(|x| (x - Vector3::new(0.025, 0.025, 0.8)).norm() < 1e-12).unwrap();
+    // The cable's load on the centre node at the start, as phase 3 puts it there.
+    let mut probe = build(&with_cable);
+    let _ = porous_fsi::model::cable::internal_forces(&mut probe.cables, &mut probe.shells, &probe.ties);
+    let load = probe.shells[0].shell.nodal_force[centre];
+    assert!(load.z < -0.9 && load.x == 0.0 && load.y == 0.0, "the taut cable pulls down: {load}");
+    let force = format!(
+        "force = [{{ min = [0.0249, 0.0249, 0.79], max = [0.0251, 0.0251, 0.81], total = [0.0, 0.0, {:?}] }}]",
+        load.z
+    );
+    let as_load = |with_load: bool| {
+        let mut m = build(&screen(if with_load { &force } else { "" }));
+        m.shells[0].shell.mass = a.shells[0].shell.mass.clone();
+        m.locate();
+        m
+    };
+    let (mut b, mut c) = (as_load(true), as_load(false));
+    let dt = 0.5 * a.auto_dt(1.0);
+    for m in [&mut a, &mut b, &mut c] {
+        m.step(dt, 0.0, 0).unwrap();
+    }
+    let fz = |m: &Model| m.couplings[0].coupling.force_on_fluid.z;
+    let vz = |m: &Model| m.shells[0].shell.v[centre].z;
+    eprintln!(
+        "coupling force z: cable {:.9e}, load {:.9e}, neither {:.9e} N; centre v_z {:.6e}, {:.6e}, {:.6e} m/s",
+        fz(&a),
+        fz(&b),
+        fz(&c),
+        vz(&a),
+        vz(&b),
+        vz(&c)
+    );
+    // Not vacuous: the load changes the drag (0.9 % of the whole screen's, its centre node's
+    // velocity reversed) by ten orders of magnitude more than the equality below allows.
+    assert!((fz(&a) - fz(&c)).abs() > 1e-3 * fz(&c).abs(), "the cable's load hardly changes the drag");
+    assert!(vz(&c) > 0.0 && vz(&a) < 0.0, "the cable pulls the centre node back: {} and {}", vz(&c), vz(&a));
+    // The same arithmetic but for the order of two additions into the node's load: round-off
+    // (1e-16 relative), grown through the implicit solve's sweeps to well below 1e-12.
+    assert!((fz(&a) - fz(&b)).abs() <= 1e-12 * fz(&b).abs(), "coupling force {} against {}", fz(&a), fz(&b));
+    for n in 0..a.shells[0].shell.x.len() {
+        let (va, vb) = (a.shells[0].shell.v[n], b.shells[0].shell.v[n]);
+        assert!((va - vb).norm() <= 1e-12 * (1.0 + vb.norm()), "node {n}: v {va} against {vb}");
+    }
+}
