@@ -198,3 +198,48 @@ fn pairs_are_located_once_per_step() {
         assert_eq!(m.couplings[0].coupling.locations.get(), at_start + 20 * per_step);
     }
 }
+
+/// Two fabrics in the same fluid elements (C100): each explicit drag limit counts the other's
+/// weights at the shared fluid nodes. Two identical coincident screens double every shared node's
+/// weight W_i, which is what halving the fluid node masses does to one screen (1/m_r = 1/m_s +
+/// Σ N_i W_i/m_i); with ρ and p halved together (powers of two: exact) the sound speed, the
+/// fluid's frequency and the relative velocity stay, so the two limits agree. Counting only its
+/// own pairs, each screen had the one-screen limit at the full density (checked larger).
+#[test]
+fn coincident_fabrics_share_the_fluid_mass_in_the_explicit_limit() {
+    let fluid = |rho: f64, p: f64| {
+        format!(
+            r#"
+[run]
+end_time = 1.0e-3
+
+[fluid]
+grid = {{ lengths = [0.05, 0.05, 2.0], nx = 1, ny = 1, nz = 40 }}
+boundaries = {{ x_min = "periodic", x_max = "periodic", y_min = "periodic", y_max = "periodic", z_min = "periodic", z_max = "periodic" }}
+initial = {{ rho = {rho:?}, p = {p:?}, velocity = [0.0, 0.0, 2.0] }}
+"#
+        )
+    };
+    let coupling = |name: &str, shell: &str| {
+        format!(
+            r#"
+[[couplings]]
+name = "{name}"
+shell = "{shell}"
+porous = {{ thickness = 1.016e-4, a = 1599174.0, b = 480514.0 }}
+"#
+        )
+    };
+    let build = |t: &str| Scene::parse(t, Path::new("two.toml")).unwrap().take_model().unwrap();
+    let (rho, p) = (1.29, 109673.04);
+    let two = build(&(fluid(rho, p) + &plate("a", 0.8) + &plate("b", 0.8) + &coupling("a_flow", "a") + &coupling("b_flow", "b")));
+    let one = |rho: f64, p: f64| build(&(fluid(rho, p) + &plate("a", 0.8) + &coupling("a_flow", "a"))).coupling_dt();
+    let (limits, light, alone) = (two.coupling_limits(), one(0.5 * rho, 0.5 * p), one(rho, p));
+    eprintln!("two coincident screens: {limits:?} s; one in half the density {light:e} s; one alone {alone:e} s");
+    // The same pairs and arithmetic but for the sums W_i + W_i' against 2 W_i: round-off.
+    for l in &limits {
+        assert!((l / light - 1.0).abs() < 1e-12, "{l} against {light}");
+    }
+    // Not vacuous: the shared fluid mass lowers the limit.
+    assert!(alone > light * (1.0 + 1e-3), "{alone} against {light}");
+}

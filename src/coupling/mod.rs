@@ -27,6 +27,7 @@ pub mod fluid;
 pub mod geometry;
 pub mod measure;
 
+use std::collections::BTreeMap;
 use crate::porous::PorousLayer;
 use crate::shell::Shell;
 use nalgebra::Vector3;
@@ -136,6 +137,9 @@ pub struct Coupling {
     /// How many times the pairs were located so far (normals, areas, master points): once per
     /// step in a model, twice with a wall (its settle), for `tests/named_parts.rs`.
     pub locations: std::cell::Cell<usize>,
+    /// The other couplings' total weights Σ_s N_is at fluid nodes their located pairs share with
+    /// this one's (C100): counted in the reduced masses of the explicit limit. Empty alone.
+    shared: BTreeMap<usize, f64>,
 }
 
 /// One structure node's pair data for a step.
@@ -192,6 +196,28 @@ impl Coupling {
             pairs: Vec::new(),
             located: None,
             locations: Default::default(),
+            shared: BTreeMap::new(),
+        }
+    }
+
+    /// The total weight Σ_s N_is of this coupling's located pairs at each fluid node i.
+    pub fn located_weights(&self) -> BTreeMap<usize, f64> {
+        let mut w = BTreeMap::new();
+        for p in self.located.iter().flat_map(|(pairs, _)| pairs).flatten() {
+            for k in 0..p.count {
+                *w.entry(p.nodes[k]).or_insert(0.0) += p.weights[k];
+            }
+        }
+        w
+    }
+
+    /// The other couplings' weights at the fluid nodes (C100, from their
+    /// [`Coupling::located_weights`]): the located pairs' reduced masses for the explicit limit
+    /// count them. Call after [`Coupling::locate_now`].
+    pub fn share(&mut self, others: BTreeMap<usize, f64>, shell: &Shell, medium: &dyn Medium) {
+        self.shared = others;
+        if let Some((pairs, m_r)) = &mut self.located {
+            *m_r = Self::reduced_masses(pairs, shell, &shell.mass, medium, Some(&self.shared));
         }
     }
 
@@ -200,7 +226,7 @@ impl Coupling {
     /// changes (the model does at the end of each step); without it, each of those locates anew.
     pub fn locate_now(&mut self, shell: &Shell, medium: &dyn Medium) {
         let pairs = self.locate(shell, medium);
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium);
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared));
         self.located = Some((pairs, m_r));
     }
 
@@ -239,8 +265,15 @@ impl Coupling {
 
     /// Each located pair's reduced mass, 1/m_r = 1/m_s + Σ_i N_is W_i / m_i, with the fluid nodes'
     /// total weights W_i = Σ_s N_is (closures C15) and `shell_mass[s]` the mass the structure node
-    /// responds with; a translation it is held in counts as infinitely heavy.
-    fn reduced_masses(pairs: &[Option<Pair>], shell: &Shell, shell_mass: &[f64], medium: &dyn Medium) -> Vec<f64> {
+    /// responds with; a translation it is held in counts as infinitely heavy. With `others` (the
+    /// explicit limit, C100) W_i also counts the other couplings' weights at node i.
+    fn reduced_masses(
+        pairs: &[Option<Pair>],
+        shell: &Shell,
+        shell_mass: &[f64],
+        medium: &dyn Medium,
+        others: Option<&BTreeMap<usize, f64>>,
+    ) -> Vec<f64> {
         // W_i per distinct fluid node, and each pair's nodes as indices into it (one map look-up each).
         let mut index = std::collections::BTreeMap::new();
         let mut total: Vec<f64> = Vec::new();
@@ -264,8 +297,11 @@ impl Coupling {
             .enumerate()
             .map(|(s, p)| {
                 let Some(p) = p else { return 0.0 };
-                let inv_mf: f64 =
-                    (0..p.count).map(|i| p.weights[i] * total[locs[s][i]] / medium.mass(p.nodes[i])).sum();
+                let w = |i: usize| match others.and_then(|o| o.get(&p.nodes[i])) {
+                    Some(o) => total[locs[s][i]] + o,
+                    None => total[locs[s][i]],
+                };
+                let inv_mf: f64 = (0..p.count).map(|i| p.weights[i] * w(i) / medium.mass(p.nodes[i])).sum();
                 1.0 / (Self::inverse_shell_mass(shell, s, &p.normal, shell_mass[s]) + inv_mf)
             })
             .collect()
@@ -289,7 +325,7 @@ impl Coupling {
             Some((p, m)) => (p, m),
             None => {
                 let pairs = self.locate(shell, medium);
-                let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium);
+                let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared));
                 fresh = (pairs, m_r);
                 (&fresh.0, &fresh.1)
             }
@@ -347,7 +383,9 @@ impl Coupling {
         let constrained = self.update == DragUpdate::Implicit || !matches!(self.law, Law::Porous);
         // The shell's predictor (its own forces of the step) and the mass it responds with.
         let (v_star, m_eff) = if constrained { shell.predictor(dt) } else { (Vec::new(), shell.mass.clone()) };
-        let m_r = Self::reduced_masses(&pairs, shell, &m_eff, medium);
+        // The implicit and wall solves take their own pairs' masses (later couplings see their
+        // impulses, C100); the explicit drag's limit counts the other couplings' too.
+        let m_r = Self::reduced_masses(&pairs, shell, &m_eff, medium, (!constrained).then_some(&self.shared));
         let (mut max_w, mut limit) = (0.0_f64, f64::INFINITY);
         let mut impulse = vec![0.0; pairs.len()];
         for (s, p) in pairs.iter().enumerate() {
@@ -399,7 +437,7 @@ impl Coupling {
         for (s, p) in pairs.iter().enumerate() {
             self.active[s] = p.is_some();
         }
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium);
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, None);
         let mut impulse = vec![0.0; pairs.len()];
         let v_now = shell.v.clone();
         let mass = shell.mass.clone();

@@ -136,6 +136,19 @@ impl Model {
         for c in &mut self.couplings {
             c.coupling.locate_now(&self.shells[c.shell].shell, &f.fluid);
         }
+        // Fabrics sharing fluid nodes: each explicit limit counts the others' weights there (C100).
+        if self.couplings.len() > 1 {
+            let weights: Vec<_> = self.couplings.iter().map(|c| c.coupling.located_weights()).collect();
+            for (i, c) in self.couplings.iter_mut().enumerate() {
+                let mut others = std::collections::BTreeMap::new();
+                for (_, w) in weights.iter().enumerate().filter(|(j, _)| *j != i) {
+                    for (&n, &x) in w {
+                        *others.entry(n).or_insert(0.0) += x;
+                    }
+                }
+                c.coupling.share(others, &self.shells[c.shell].shell, &f.fluid);
+            }
+        }
     }
 
     /// Each coupling's explicit drag limit, in the order of `couplings` \[s\].
