@@ -369,7 +369,8 @@ impl Coupling {
 
     /// Eq \[19\]–\[21\], steps 2–3 of the module doc, after both sides have their own forces of the step: the
     /// fluid's velocities are v* (after its pressure forces, [`crate::fluid::Fluid::step_forces`])
-    /// and the shell's step is still to come (its predictor is taken here). Puts −J/Δt into the
+    /// and the shell's step is still to come (its predictor is taken here, from the internal
+    /// forces the step computed at xⁿ: call after [`Shell::internal_forces`]). Puts −J/Δt into the
     /// shell's force buffer and Nᵢ J onto the fluid nodes:
     ///
     /// > **J** = Δt A e (a w + b w|w|) **n**ₛ \[N s\] (Eq 19 over the layer), −**J** on the
@@ -465,6 +466,9 @@ impl Coupling {
     /// step's own forces do not change before the coupling acts (a stand-in of free masses).
     pub fn apply(&mut self, dt: f64, shell: &mut Shell, medium: &mut dyn Medium) {
         self.begin(dt, shell, medium);
+        // The shell's internal forces at xⁿ, which the implicit drag's predictor reads (a model's
+        // step has them from its phase 3).
+        shell.internal_forces();
         self.finish(dt, shell, medium);
     }
 

@@ -286,9 +286,10 @@ impl Shell {
     /// The coupling's predictor: the translational velocities the next step of length `dt` would
     /// give without the force buffer (internal and external forces at xⁿ, damping, constraints),
     /// and the mass m (1 + cΔt/2) with which a node's velocity then responds to a force put into
-    /// the buffer (Δv = Δt f / that mass on its free translations). Leaves the state unchanged.
-    pub fn predictor(&mut self, dt: f64) -> (Vec<Vector3<f64>>, Vec<f64>) {
-        self.internal_forces();
+    /// the buffer (Δv = Δt f / that mass on its free translations). Reads the internal forces the
+    /// step computed at xⁿ ([`Shell::internal_forces`], phase 3 of `model::Model::step`): call it
+    /// after those and before [`Shell::update`]. Leaves the state unchanged.
+    pub fn predictor(&self, dt: f64) -> (Vec<Vector3<f64>>, Vec<f64>) {
         let f_ext = self.external_forces();
         let damp = 0.5 * self.damping * dt;
         let mut v = Vec::with_capacity(self.x.len());
