@@ -541,3 +541,50 @@ ties = [{ node = 0, shell = "screen", near = [0.025, 0.025, 0.8] }]
         assert!((va - vb).norm() <= 1e-12 * (1.0 + vb.norm()), "node {n}: v {va} against {vb}");
     }
 }
+
+/// A cable tied to a free impermeable wall: the wall's settle (C62), which changes the wall's
+/// velocities after the cables' update, leaves the tied node with its master's end-of-step
+/// velocity, not the one before the settle (the state a step leaves: VTK frames, the next step).
+#[test]
+fn a_cable_tied_to_a_wall_keeps_its_masters_velocity_after_the_settle() {
+    let text = r#"
+[run]
+end_time = 1.0e-3
+
+[fluid]
+grid = { lengths = [0.05, 0.05, 2.0], nx = 1, ny = 1, nz = 40 }
+boundaries = { x_min = "periodic", x_max = "periodic", y_min = "periodic", y_max = "periodic", z_min = "periodic", z_max = "periodic" }
+initial = { rho = 1.29, p = 109673.04, velocity = [0.0, 0.0, 2.0] }
+
+[[shells]]
+name = "wall"
+mesh = { kind = "rectangle", lx = 0.05, ly = 0.05, nx = 2, ny = 2 }
+offset = [0.0, 0.0, 1.2]
+thickness = 1.016e-4
+points = 1
+material = { young_modulus = 0.4309e9, poisson_ratio = 0.3, density = 533.77 }
+
+[[couplings]]
+name = "wall_flow"
+shell = "wall"
+law = { kind = "impermeable" }
+
+[[cables]]
+name = "tail"
+line = { a = [0.025, 0.025, 1.2], b = [0.025, 0.025, 1.0], elements = 4 }
+young = 1.0e8
+area = 1.0e-6
+density = 1000.0
+ties = [{ node = 0, shell = "wall", near = [0.025, 0.025, 1.2] }]
+"#;
+    let mut m = Scene::parse(text, Path::new("wall_tail.toml")).unwrap().take_model().unwrap();
+    let centre = m.shells[0].shell.x.iter().position(|x| (x - Vector3::new(0.025, 0.025, 1.2)).norm() < 1e-12).unwrap();
+    let dt = 0.5 * m.auto_dt(1.0);
+    for k in 0..50 {
+        m.step(dt, k as f64 * dt, k).unwrap();
+        let (vs, vc) = (m.shells[0].shell.v[centre], m.cables[0].cable.v[0]);
+        assert_eq!(vc, vs, "step {k}: the tied node's velocity {vc} is not its master's {vs}");
+    }
+    // Not vacuous: the flow pushed the wall, and the wall held the flow (its settle acted).
+    assert!(m.shells[0].shell.v[centre].z > 1e-3 && m.couplings[0].coupling.force_on_fluid.z < 0.0);
+}

@@ -13,6 +13,8 @@
 //! - phase 6, [`update`]: after the shells' velocities, a node tied to a shell takes the (mean)
 //!   velocity vⁿ⁺½ of its master node(s); the cables that are not tied to a cable update; then a
 //!   node tied to a cable takes its master's vⁿ⁺½, and those cables update; each checks its state.
+//! - after a wall's settle (phase 9), [`sync_velocities`]: the tied nodes take their masters'
+//!   settled velocities.
 
 use super::shell::ShellPart;
 use super::Part;
@@ -174,6 +176,23 @@ pub fn update(cables: &mut [CablePart], shells: &[ShellPart], ties: &[Tie], dt: 
         c.update(dt, step)?;
     }
     Ok(())
+}
+
+/// After a wall's settle (phase 9, C62) changed shell velocities: each tied node's velocity set
+/// to its master's again (shell masters, then cable masters), so that the state the step leaves
+/// has the tied node moving with its master. Its mass went to the master, so nothing else moves.
+pub fn sync_velocities(cables: &mut [CablePart], shells: &[ShellPart], ties: &[Tie]) {
+    for t in ties {
+        if let Master::Shell { shell, nodes } = &t.master {
+            let s = &shells[*shell].shell;
+            cables[t.cable].cable.v[t.node] = nodes.iter().map(|&(n, w)| s.v[n] * w).sum();
+        }
+    }
+    for t in ties {
+        if let Master::Cable { cable, node } = t.master {
+            cables[t.cable].cable.v[t.node] = cables[cable].cable.v[node];
+        }
+    }
 }
 
 impl Part for CablePart {

@@ -256,6 +256,10 @@ impl Model {
         for c in couplings.iter_mut() {
             c.coupling.settle(dt, &mut shells[c.shell].shell, &mut f.fluid);
         }
+        // The settle moved wall velocities after the cables took theirs: the tied nodes follow.
+        if couplings.iter().any(|c| c.coupling.law != crate::coupling::Law::Porous) {
+            cable::sync_velocities(cables, shells, ties);
+        }
         self.locate();
         Ok(())
     }
