@@ -15,12 +15,8 @@ const SCENE: &str = r#"
 [run]
 end_time = 1.0
 
-[porous]
-thickness = 1.016e-4
-a = 1599174.0
-b = 480514.0
-
-[shell]
+[[shells]]
+name = "plate"
 mesh = { kind = "rectangle", lx = 1.0, ly = 1.0, nx = 200, ny = 200 }
 offset = [0.1, 0.1, 1.2]
 thickness = 1.016e-4
@@ -30,8 +26,10 @@ material = { young_modulus = 0.4309e9, poisson_ratio = 0.3, density = 533.77 }
 grid = { lengths = [1.2, 1.2, 2.4], nx = 32, ny = 32, nz = 64 }
 initial = { rho = 1.29, p = 109673.04, velocity = [0.0, 0.0, 1.0] }
 
-[coupling]
-law = { kind = "porous" }
+[[couplings]]
+name = "plate_flow"
+shell = "plate"
+porous = { thickness = 1.016e-4, a = 1599174.0, b = 480514.0 }
 "#;
 
 fn coupled(c: &mut Criterion) {
