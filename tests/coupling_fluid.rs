@@ -69,8 +69,10 @@ fn decay_error_falls_at_first_order() {
         let scene = parse(&swap(&scene_text(), "safety = 0.3", &format!("dt = {dt:e}")));
         let out = run::run(&scene, None, false).unwrap();
         let h = &out.history;
-        let (v, ex) =
-            (h.column("plate_flow_structure_normal_velocity [m/s]").unwrap(), h.column("plate_flow_closed_form_velocity [m/s]").unwrap());
+        let (v, ex) = (
+            h.column("plate_flow_structure_normal_velocity [m/s]").unwrap(),
+            h.column("plate_flow_closed_form_velocity [m/s]").unwrap(),
+        );
         errs.push(v.iter().zip(&ex).map(|(a, b)| (a - b).abs() / 2.7).fold(0.0, f64::max));
     }
     for k in 1..errs.len() {

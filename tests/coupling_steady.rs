@@ -192,8 +192,10 @@ fn heavy_decay(dt: f64, update: &str) -> String {
 fn decay_error(text: &str) -> f64 {
     let out = run::run(&parse(text), None, false).unwrap();
     let h = &out.history;
-    let (v, ex) =
-        (h.column("plate_flow_structure_normal_velocity [m/s]").unwrap(), h.column("plate_flow_closed_form_velocity [m/s]").unwrap());
+    let (v, ex) = (
+        h.column("plate_flow_structure_normal_velocity [m/s]").unwrap(),
+        h.column("plate_flow_closed_form_velocity [m/s]").unwrap(),
+    );
     v.iter().zip(&ex).map(|(a, b)| (a - b).abs() / 2.7).fold(0.0, f64::max)
 }
 

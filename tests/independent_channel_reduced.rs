@@ -60,7 +60,11 @@ fn golden_channel_reduced_follows_the_written_scheme() {
     let s = scene("channel_reduced");
     let (end, safety) = (num(&s, "run.end_time").unwrap(), num(&s, "run.safety").unwrap());
     let every = num(&s, "run.history_every").unwrap() as usize;
-    let (e, a, b) = (num(&s, "couplings.0.porous.thickness").unwrap(), num(&s, "couplings.0.porous.a").unwrap(), num(&s, "couplings.0.porous.b").unwrap());
+    let (e, a, b) = (
+        num(&s, "couplings.0.porous.thickness").unwrap(),
+        num(&s, "couplings.0.porous.a").unwrap(),
+        num(&s, "couplings.0.porous.b").unwrap(),
+    );
     let mesh = &s["shells"][0]["mesh"];
     let g = |k: &str| mesh[k].as_float().or_else(|| mesh[k].as_integer().map(|i| i as f64)).unwrap();
     let off = arr(&s, "shells.0.offset").unwrap();
@@ -76,7 +80,7 @@ fn golden_channel_reduced_follows_the_written_scheme() {
         0.05, // the default `hourglass`
     );
     shell.damping = num(&s, "shells.0.damping").unwrap_or(0.0); // mass-proportional, C99
-                                                             // The drilling treatment: the tie C44 unless the scene says otherwise (C53).
+                                                                // The drilling treatment: the tie C44 unless the scene says otherwise (C53).
     let constraint = s["shells"][0].get("drill_constraint").and_then(|v| v.as_bool());
     shell.drilling_from(num(&s, "shells.0.drill_stiffness"), constraint);
     for (held, on) in shell.held.iter_mut().zip(free_edge(nn, &shell.quads)) {

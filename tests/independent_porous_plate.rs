@@ -32,7 +32,11 @@ use independent_common::{
 fn golden_porous_plate_follows_the_written_scheme() {
     let s = scene("porous_plate");
     let (end, safety) = (num(&s, "run.end_time").unwrap(), num(&s, "run.safety").unwrap());
-    let (e, a, b) = (num(&s, "couplings.0.porous.thickness").unwrap(), num(&s, "couplings.0.porous.a").unwrap(), num(&s, "couplings.0.porous.b").unwrap());
+    let (e, a, b) = (
+        num(&s, "couplings.0.porous.thickness").unwrap(),
+        num(&s, "couplings.0.porous.a").unwrap(),
+        num(&s, "couplings.0.porous.b").unwrap(),
+    );
     let mesh = &s["shells"][0]["mesh"];
     let g = |k: &str| mesh[k].as_float().or_else(|| mesh[k].as_integer().map(|i| i as f64)).unwrap();
     let (lx, ly, mx, my) = (g("lx"), g("ly"), g("nx") as usize, g("ny") as usize);

@@ -232,7 +232,9 @@ porous = {{ thickness = 1.016e-4, a = 1599174.0, b = 480514.0 }}
     };
     let build = |t: &str| Scene::parse(t, Path::new("two.toml")).unwrap().take_model().unwrap();
     let (rho, p) = (1.29, 109673.04);
-    let two = build(&(fluid(rho, p) + &plate("a", 0.8) + &plate("b", 0.8) + &coupling("a_flow", "a") + &coupling("b_flow", "b")));
+    let two = build(
+        &(fluid(rho, p) + &plate("a", 0.8) + &plate("b", 0.8) + &coupling("a_flow", "a") + &coupling("b_flow", "b")),
+    );
     let one = |rho: f64, p: f64| build(&(fluid(rho, p) + &plate("a", 0.8) + &coupling("a_flow", "a"))).coupling_dt();
     let (limits, light, alone) = (two.coupling_limits(), one(0.5 * rho, 0.5 * p), one(rho, p));
     eprintln!("two coincident screens: {limits:?} s; one in half the density {light:e} s; one alone {alone:e} s");

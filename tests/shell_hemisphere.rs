@@ -129,7 +129,8 @@ fn pushed_fabric_scene_is_bounded_in_its_vtk_series() {
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     let ke = column(&history, "fabric_kinetic_energy [J]");
     let rest = ke.last().unwrap() / ke.iter().cloned().fold(0.0, f64::max);
-    let hg = column(&std::fs::read_to_string(out.join("summary.csv")).unwrap(), "fabric_hourglass_over_internal [-]")[0];
+    let hg =
+        column(&std::fs::read_to_string(out.join("summary.csv")).unwrap(), "fabric_hourglass_over_internal [-]")[0];
     eprintln!(
         "fabric_wrinkle, {} frames: largest displacement {umax:.4e} m (residual-stiffness statics {statics:.4e} m), \
          mean sigma_xx {sxx:.4e} Pa against -F/(W h) = {:.4e} Pa, kinetic/peak {rest:.1e}, hourglass/internal {hg:.3}",

@@ -27,10 +27,10 @@ pub mod fluid;
 pub mod geometry;
 pub mod measure;
 
-use std::collections::BTreeMap;
 use crate::porous::PorousLayer;
 use crate::shell::Shell;
 use nalgebra::Vector3;
+use std::collections::BTreeMap;
 
 /// The fluid side as the coupling sees it: master points, nodal velocities and masses, a way to
 /// pass it an impulse, and how fast its own explicit dynamics are.

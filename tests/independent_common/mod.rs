@@ -129,8 +129,7 @@ pub const FLUID_COLUMNS: &[&str] = &[
     "fluid_total_energy [J]",
     "fluid_stable_dt [s]",
 ];
-pub const COUPLING_QUANTITIES: &[&str] =
-    &["force_x [N]", "force_y [N]", "force_z [N]", "active [-]", "stable_dt [s]"];
+pub const COUPLING_QUANTITIES: &[&str] = &["force_x [N]", "force_y [N]", "force_z [N]", "active [-]", "stable_dt [s]"];
 
 /// `part`'s columns of `quantities`: `PART_quantity`.
 pub fn named(part: &str, quantities: &[&str]) -> Vec<String> {
