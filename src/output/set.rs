@@ -14,17 +14,18 @@ const STAGING_PREFIX: &str = ".porous-fsi-staging-";
 const HEADER: &str = "# Files written by the last porous-fsi run into this directory (relative paths).\n\
 # The next run replaces or removes exactly these; it never touches other files.\n";
 
-/// Names a run may write, checked against unmanaged files before the run starts (the full set is
-/// checked again, exactly, before anything is moved).
+/// Names a run may write, checked against unmanaged files before the run starts (the full set,
+/// with the files of named parts, `canopy_profile.csv`, is checked again, exactly, before anything
+/// is moved).
 pub const KNOWN_NAMES: &[&str] = &[
     "history.csv",
     "summary.csv",
     "fields.csv",
-    "profile.csv",
-    "profile.png",
+    "shell_profile.csv",
+    "shell_profile.png",
     "riemann.png",
-    "decay.csv",
-    "decay.png",
+    "coupling_decay.csv",
+    "coupling_decay.png",
     "vtk",
 ];
 

@@ -1,9 +1,9 @@
 //! Named lists of parts: `[[shells]]` and `[[couplings]]` (spec/scene-format.md, "Named parts").
 //!
 //! A `[[shells]]` entry is a `[shell]` section with a `name`; a `[[couplings]]` entry names its
-//! shell and carries its own law. The single `[shell]`, `[coupling]` and `[porous]` of older scenes
-//! still read as one shell named `shell` and one coupling named `coupling` (their columns keep
-//! their names). [`Scene::shell_parts`] and [`Scene::coupling_parts`] give both forms as one list.
+//! shell and carries its own law. The single `[shell]`, `[coupling]` and `[porous]` are a
+//! shorthand for one shell named `shell` and one coupling named `coupling` (their columns follow
+//! the one rule, `shell_…`, `coupling_…`: spec/scene-format.md, "Column names"). [`Scene::shell_parts`] and [`Scene::coupling_parts`] give both forms as one list.
 
 use super::{PorousSpec, Scene};
 use crate::coupling::{DragUpdate, Law, Sides};
