@@ -136,6 +136,19 @@ impl Model {
         for c in &mut self.couplings {
             c.coupling.locate_now(&self.shells[c.shell].shell, &f.fluid);
         }
+        // Fabrics sharing fluid nodes: each explicit limit counts the others' weights there (C100).
+        if self.couplings.len() > 1 {
+            let weights: Vec<_> = self.couplings.iter().map(|c| c.coupling.located_weights()).collect();
+            for (i, c) in self.couplings.iter_mut().enumerate() {
+                let mut others = std::collections::BTreeMap::new();
+                for (_, w) in weights.iter().enumerate().filter(|(j, _)| *j != i) {
+                    for (&n, &x) in w {
+                        *others.entry(n).or_insert(0.0) += x;
+                    }
+                }
+                c.coupling.share(others, &self.shells[c.shell].shell, &f.fluid);
+            }
+        }
     }
 
     /// Each coupling's explicit drag limit, in the order of `couplings` \[s\].
@@ -242,6 +255,10 @@ impl Model {
         // 9. A wall's last constraint on the end-of-step velocities (C62).
         for c in couplings.iter_mut() {
             c.coupling.settle(dt, &mut shells[c.shell].shell, &mut f.fluid);
+        }
+        // The settle moved wall velocities after the cables took theirs: the tied nodes follow.
+        if couplings.iter().any(|c| c.coupling.law != crate::coupling::Law::Porous) {
+            cable::sync_velocities(cables, shells, ties);
         }
         self.locate();
         Ok(())

@@ -1,9 +1,9 @@
 //! Named lists of parts: `[[shells]]` and `[[couplings]]` (spec/scene-format.md, "Named parts").
 //!
 //! A `[[shells]]` entry is a `[shell]` section with a `name`; a `[[couplings]]` entry names its
-//! shell and carries its own law. The single `[shell]`, `[coupling]` and `[porous]` of older scenes
-//! still read as one shell named `shell` and one coupling named `coupling` (their columns keep
-//! their names). [`Scene::shell_parts`] and [`Scene::coupling_parts`] give both forms as one list.
+//! shell and carries its own law. The single `[shell]`, `[coupling]` and `[porous]` are a
+//! shorthand for one shell named `shell` and one coupling named `coupling` (their columns follow
+//! the one rule, `shell_…`, `coupling_…`: spec/scene-format.md, "Column names"). [`Scene::shell_parts`] and [`Scene::coupling_parts`] give both forms as one list.
 
 use super::{PorousSpec, Scene};
 use crate::coupling::{DragUpdate, Law, Sides};
@@ -33,7 +33,10 @@ impl<'de> Deserialize<'de> for NamedShell {
             }
             None => return Err(D::Error::missing_field("name")),
         };
-        let spec = ShellSpec::deserialize(toml::Value::Table(table)).map_err(|e| D::Error::custom(e.message()))?;
+        // The entry's own keys are read here, below the document's parser: their path inside the
+        // entry goes up with the message, so that the error names the key (`shells[0].velocity`).
+        let spec = serde_path_to_error::deserialize::<_, ShellSpec>(toml::Value::Table(table))
+            .map_err(|e| D::Error::custom(super::inner_error(&e.path().to_string(), e.inner().message())))?;
         Ok(Self { name, spec })
     }
 }
