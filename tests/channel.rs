@@ -102,13 +102,85 @@ fn table1_ways_build_their_scenes() {
     for way in Way::ALL {
         let s = scene_for(30.0, way).unwrap();
         let c = s.coupling.as_ref().unwrap();
-        let explicit = way != Way::Implicit;
+        let explicit = matches!(way, Way::AutoExplicit | Way::PaperDt);
         assert_eq!(c.drag_update == DragUpdate::Explicit, explicit, "{way:?}");
         assert_eq!(s.run.dt, (way == Way::PaperDt).then_some(PAPER_DT), "{way:?}");
         assert_eq!(s.run.allow_unstable_dt, way == Way::PaperDt, "{way:?}");
         let f = s.fluid.as_ref().unwrap();
         assert_eq!(f.initial.velocity, [0.0, 0.0, 30.0], "{way:?}");
+        // The closed channel has no reservoir layer; the paper's set-up has one.
+        assert_eq!(f.ambient.is_empty(), way == Way::Closed, "{way:?}");
     }
     assert_eq!(Way::parse_list("all").unwrap(), Way::ALL.to_vec());
     assert_eq!(Way::parse_list("paper-dt,implicit,paper-dt").unwrap(), vec![Way::PaperDt, Way::Implicit]);
+}
+
+/// The inflow search of `reproduce table1 --way closed` (C117) on curves whose answer is known:
+/// a concave v_perm(v_in) like the bulged membrane's is matched in a few runs; a curve that never
+/// reaches the target, or a run with no steady value, ends the search as not met, without a panic.
+#[test]
+fn inflow_search_matches_a_known_curve_and_reports_a_miss() {
+    use porous_fsi::reproduce::table1_closed::{match_inflow, MAX_RUNS, TOLERANCE};
+    let curve = |x: f64| 0.9 * x - 0.006 * x * x;
+    for target in [2.7, 5.4, 7.0] {
+        let m = match_inflow(target, target, TOLERANCE, MAX_RUNS, |x| Ok((curve(x), x))).unwrap();
+        let (x, v) = m.runs[m.best];
+        assert!(m.met && (v / target - 1.0).abs() <= TOLERANCE, "{target}: {:?}", m.runs);
+        assert_eq!(m.output, x, "the kept output is the kept run's");
+        // Proportional then secant steps on a smooth curve: 3 runs (observed 3, a 4th as margin).
+        assert!(m.runs.len() <= 4, "{target}: {} runs", m.runs.len());
+    }
+    let flat = match_inflow(5.4, 5.4, TOLERANCE, MAX_RUNS, |_| Ok((1.0, ()))).unwrap();
+    assert!(!flat.met && flat.runs.len() == MAX_RUNS, "{:?}", flat.runs);
+    let unsteady = match_inflow(5.4, 5.4, TOLERANCE, MAX_RUNS, |_| Ok((f64::NAN, ()))).unwrap();
+    assert!(!unsteady.met && unsteady.runs.len() == 1);
+}
+
+/// The closed channel shortened to 10 m (as channel_reduced shortens channel_paper) and run 3 s,
+/// its inflow matched to the paper's first permeability velocity, 2.7 m/s: the search meets its
+/// tolerance, mass conservation holds at the matched inflow, and the force is Ergun's at our v_perm.
+#[test]
+fn reduced_closed_channel_is_matched_to_the_paper_velocity() {
+    use porous_fsi::reproduce::table1::Case;
+    use porous_fsi::reproduce::table1_closed::{match_inflow, scene, MAX_RUNS, SCENE, TOLERANCE};
+    // Check the edits below apply to the scene file (each line once).
+    let edits = [
+        ("lengths = [10.0, 10.0, 30.0]", "lengths = [10.0, 10.0, 10.0]"),
+        ("nz = 30", "nz = 10"),
+        ("end_time = 20.0", "end_time = 3.0"),
+        // W = 2 s: the detector cannot end a 3 s run (t >= 2W); every run ends at 3 s.
+        ("window = 0.5, tolerance = 1e-3, kinetic_energy = 1e-6", "window = 2.0, tolerance = 1e-3"),
+    ];
+    for (from, _) in edits {
+        assert_eq!(SCENE.matches(from).count(), 1, "channel_closed.toml has {from}");
+    }
+    // scene() is the full channel at the given inflow; the reduced text is built the same way.
+    assert_eq!(scene(2.5).unwrap().fluid.unwrap().initial.velocity, [0.0, 0.0, 2.5]);
+    let reduced = |v: f64| {
+        let mut text = SCENE.replace("velocity = [0.0, 0.0, 4.0]", &format!("velocity = [0.0, 0.0, {v:?}]"));
+        for (from, to) in edits {
+            text = text.replace(from, to);
+        }
+        Scene::parse(&text, Path::new("channel_closed_reduced.toml")).unwrap()
+    };
+    let m = match_inflow(2.7, 2.7, TOLERANCE, MAX_RUNS, |v| {
+        let out = run::run(&reduced(v), None, false).unwrap();
+        assert!(out.failure.is_none(), "{:?}", out.failure);
+        let area = out.summary.column("membrane_area [m^2]").unwrap()[0];
+        let c = Case::read(&out.summary);
+        Ok((c.v_perm, (c, area)))
+    })
+    .unwrap();
+    let (inflow, v) = m.runs[m.best];
+    assert!(m.met && (v / 2.7 - 1.0).abs() <= TOLERANCE, "{:?}", m.runs);
+    // A nearly linear v_perm(v_in): at most 4 runs (the proportional step, then secant steps).
+    assert!(m.runs.len() <= 4, "{:?}", m.runs);
+    let (c, area) = m.output;
+    // Mass conservation, v_in S = v A_deformed, less the 3-4 % the node-interpolated flux misses
+    // in the membrane's cells (spec/cases.md, "The interpolated flux and the outflow's"): 6 %.
+    let by_mass = inflow * 100.0 / area;
+    assert!(v < by_mass && (v / by_mass - 1.0).abs() < 0.06, "v_perm {v} against {by_mass} from mass");
+    // Issue 14's code verification at the matched point: the force is Ergun's at our v_perm to 2 %.
+    let law = E * (A * v + B * v * v);
+    assert!((c.dp / law - 1.0).abs() < 0.02, "force {} Pa against Ergun {law} Pa", c.dp);
 }

@@ -3,6 +3,7 @@
 
 pub mod ergun;
 pub mod table1;
+pub mod table1_closed;
 
 use crate::error::{Error, FieldError, Result};
 use std::path::Path;

@@ -4,7 +4,9 @@
 //! the fluid's CFL step (`table1.csv`, the default), the explicit drag at the automatic step
 //! (`table1_auto_explicit.csv`), the explicit drag at the paper's Δt = 55 µs
 //! (`table1_paper_dt.csv`). Our permeability velocity and pressure drop beside the paper's
-//! experimental and numerical values, with each case's steps and wall time.
+//! experimental and numerical values, with each case's steps and wall time. A fourth way,
+//! [`Way::Closed`], is the validation at the paper's velocities: the closed channel with the inflow
+//! matched to the paper's v_perm (`table1_closed.csv`, [`super::table1_closed`]).
 
 use super::percent;
 use crate::error::{Error, FieldError, Result};
@@ -26,13 +28,16 @@ pub enum Way {
     AutoExplicit,
     /// The explicit drag at the paper's fixed Δt = 55 µs (C116).
     PaperDt,
+    /// The closed channel (no reservoir), implicit drag, each case's inflow matched so that our
+    /// steady v_perm is the paper's (C117).
+    Closed,
 }
 
 /// The paper's time step \[s\] ("Δt = 55 µs", cut by hand "to prevent the run from crash").
 pub const PAPER_DT: f64 = 5.5e-5;
 
 impl Way {
-    pub const ALL: [Way; 3] = [Way::Implicit, Way::AutoExplicit, Way::PaperDt];
+    pub const ALL: [Way; 4] = [Way::Implicit, Way::AutoExplicit, Way::PaperDt, Way::Closed];
 
     /// The name on the command line (`--way`).
     pub fn name(self) -> &'static str {
@@ -40,6 +45,7 @@ impl Way {
             Way::Implicit => "implicit",
             Way::AutoExplicit => "auto-explicit",
             Way::PaperDt => "paper-dt",
+            Way::Closed => "closed",
         }
     }
 
@@ -49,6 +55,7 @@ impl Way {
             Way::Implicit => "table1.csv",
             Way::AutoExplicit => "table1_auto_explicit.csv",
             Way::PaperDt => "table1_paper_dt.csv",
+            Way::Closed => "table1_closed.csv",
         }
     }
 
@@ -57,6 +64,7 @@ impl Way {
             Way::Implicit => "implicit drag, automatic step (the fluid's CFL)",
             Way::AutoExplicit => "explicit drag, automatic step (its own limit)",
             Way::PaperDt => "explicit drag, the paper's dt = 55 us",
+            Way::Closed => "closed channel at the paper's v_perm",
         }
     }
 
@@ -71,7 +79,7 @@ impl Way {
                 Error::Domain(FieldError::new(
                     "--way",
                     name,
-                    "implicit, auto-explicit, paper-dt (comma-separated) or all",
+                    "implicit, auto-explicit, paper-dt, closed (comma-separated) or all",
                 ))
             })?;
             if !ways.contains(&way) {
@@ -111,8 +119,12 @@ pub fn scene(v: f64) -> Result<Scene> {
 }
 
 /// The scene at inflow `v` [m/s], run `way`: channel_paper.toml with its inflow (and initial
-/// velocity) replaced, and for the explicit ways the drag update and time step.
+/// velocity) replaced, and for the explicit ways the drag update and time step; for
+/// [`Way::Closed`] channel_closed.toml at that inflow.
 pub fn scene_for(v: f64, way: Way) -> Result<Scene> {
+    if way == Way::Closed {
+        return super::table1_closed::scene(v);
+    }
     let inflow = "z_min = { inflow = { velocity = [0.0, 0.0, 10.0]";
     let initial = "[fluid.initial]\nrho = 1.29\np = 109673.04\nvelocity = [0.0, 0.0, 10.0]";
     let (drag, safety) = ("drag_update = \"implicit\"", "\nsafety = 0.9 ");
@@ -139,8 +151,43 @@ pub fn compute(bar: &ProgressBar) -> Result<(Table, Vec<String>)> {
     compute_way(Way::Implicit, bar)
 }
 
+/// The channel's measurements a row of Table 1 needs, read by name from a run's summary: the one
+/// place that knows the column names (spec/cases.md, "Measurements").
+#[derive(Debug, Clone, Copy)]
+pub struct Case {
+    pub v_perm: f64,
+    /// Table 1's Δp: the force on the membrane over the section.
+    pub dp: f64,
+    pub dt_min: f64,
+    pub dt_max: f64,
+    pub steps: f64,
+    /// When the detector found the run steady; NaN when it did not.
+    pub steady_time: f64,
+    pub mass_balance: f64,
+    pub kinetic_quarter: f64,
+}
+
+impl Case {
+    pub fn read(summary: &Table) -> Self {
+        let s = |n: &str| summary.column(n).map_or(f64::NAN, |c| c[0]);
+        Case {
+            v_perm: s("permeability_velocity [m/s]"),
+            dp: s("membrane_force_over_section [Pa]"),
+            dt_min: s("dt_min [s]"),
+            dt_max: s("dt_max [s]"),
+            steps: s("steps [-]"),
+            steady_time: if s("steady_reached [-]") == 1.0 { s("steady_time [s]") } else { f64::NAN },
+            mass_balance: s("mass_balance_window [-]"),
+            kinetic_quarter: s("shell_kinetic_energy_last_quarter_over_peak [-]"),
+        }
+    }
+}
+
 /// Runs the five cases `way`.
 pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> {
+    if way == Way::Closed {
+        return super::table1_closed::compute(bar);
+    }
     let mut t = Table::new(COLUMNS);
     let mut failures = Vec::new();
     let layer = experimental::paper_layer();
@@ -163,8 +210,8 @@ pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> 
             Some(e) => return Err(e),
             None => f64::NAN,
         };
-        let s = |n: &str| out.summary.column(n).map_or(f64::NAN, |c| c[0]);
-        let (v, dp) = (s("permeability_velocity [m/s]"), s("membrane_force_over_section [Pa]"));
+        let c = Case::read(&out.summary);
+        let (v, dp) = (c.v_perm, c.dp);
         let ergun = layer.pressure_drop(v);
         // Ergun's own difference at the experimental point's velocity (the validation's yardstick).
         let ergun_exp = layer.pressure_drop(r.permeability_velocity);
@@ -180,10 +227,10 @@ pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> 
             percent(ergun_exp, r.experimental),
             r.paper_numerical,
             percent(dp, r.paper_numerical),
-            s("dt_min [s]"),
-            s("dt_max [s]"),
-            s("steps [-]"),
-            if s("steady_reached [-]") == 1.0 { s("steady_time [s]") } else { f64::NAN },
+            c.dt_min,
+            c.dt_max,
+            c.steps,
+            c.steady_time,
             wall,
             unstable_at,
         ]);
@@ -237,7 +284,13 @@ pub fn reproduce_ways(out: &Path, ways: &[Way]) -> Result<String> {
 fn plot(tables: &[(Way, &Table)]) -> Plot {
     let layer = experimental::paper_layer();
     let rows = experimental::table1();
-    let hi = tables.iter().flat_map(|(_, t)| t.rows.iter().map(|r| r[1])).fold(7.5_f64, f64::max) * 1.05;
+    // Every way's table has these two columns (ours: v_perm, Δp).
+    let ours = |t: &Table| {
+        let (v, dp) = (t.column("permeability_velocity [m/s]"), t.column("pressure_drop [Pa]"));
+        let (v, dp) = (v.expect("a table1 column"), dp.expect("a table1 column"));
+        v.into_iter().zip(dp).filter(|(v, dp)| v.is_finite() && dp.is_finite()).collect::<Vec<_>>()
+    };
+    let hi = tables.iter().flat_map(|(_, t)| ours(t)).map(|p| p.0).fold(7.5_f64, f64::max) * 1.05;
     let mut plot = Plot::new(
         "Table 1: channel with a MIL-C-7020 type III membrane",
         "permeability velocity [m/s]",
@@ -260,13 +313,15 @@ fn plot(tables: &[(Way, &Table)]) -> Plot {
     ))
     .legend(Legend::UpperLeft);
     for (way, t) in tables {
-        let points = t.rows.iter().filter(|r| r[1].is_finite() && r[3].is_finite()).map(|r| (r[1], r[3])).collect();
-        plot = plot.with(Series::new(format!("porous-fsi channel, {}", way.describe()), points, Mark::Points));
+        plot = plot.with(Series::new(format!("porous-fsi channel, {}", way.describe()), ours(t), Mark::Points));
     }
     plot
 }
 
 fn render(way: Way, t: &Table) -> String {
+    if way == Way::Closed {
+        return super::table1_closed::render(t);
+    }
     let mut s = String::new();
     let _ =
         writeln!(s, "Table 1 of the paper beside ours: the channel with a reservoir inlet layer, {}", way.describe());
