@@ -116,7 +116,10 @@ pub fn match_inflow<T>(
         let (v, out) = run_at(inflow)?;
         runs.push((inflow, v));
         let miss = |v: f64| (v / target - 1.0).abs();
-        let better = kept.as_ref().is_none_or(|(k, _)| miss(v) < miss(runs[*k].1) || !runs[*k].1.is_finite());
+        let better = match &kept {
+            None => true,
+            Some((k, _)) => miss(v) < miss(runs[*k].1) || !runs[*k].1.is_finite(),
+        };
         if better {
             kept = Some((runs.len() - 1, out));
         }
