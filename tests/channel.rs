@@ -184,3 +184,21 @@ fn reduced_closed_channel_is_matched_to_the_paper_velocity() {
     let law = E * (A * v + B * v * v);
     assert!((c.dp / law - 1.0).abs() < 0.02, "force {} Pa against Ergun {law} Pa", c.dp);
 }
+
+/// The validation of `--way closed` (issue 14: ours against the experiment no worse than Ergun's own
+/// difference at that velocity plus 2 %), on the closed table's first and last rows, with Ergun
+/// recomputed here from the paper's a, b, e.
+#[test]
+fn closed_validation_is_ergun_own_difference_plus_two_percent() {
+    use porous_fsi::reproduce::table1_closed::validation;
+    for (dp, v, exp, met) in [(788.656, 2.7, 862.0, true), (3446.685, 7.0, 3735.0, false), (3528.7, 7.0, 3735.0, true)]
+    {
+        let ergun = E * (A * v + B * v * v);
+        let x = validation(dp, v, exp);
+        // Percentages of the same numbers: to round-off.
+        assert!((x.ergun_vs_experimental - 100.0 * (ergun / exp - 1.0)).abs() < 1e-9);
+        assert!((x.ours_vs_experimental - 100.0 * (dp / exp - 1.0)).abs() < 1e-9);
+        assert!((x.bound - (100.0 * (ergun / exp - 1.0)).abs() - 2.0).abs() < 1e-9);
+        assert_eq!(x.met, met, "{dp} Pa at {v} m/s: {x:?}");
+    }
+}

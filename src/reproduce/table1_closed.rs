@@ -133,6 +133,25 @@ pub fn match_inflow<T>(
     }
 }
 
+/// Issue 14's validation of one case: ours and Ergun's (at the paper's velocity) differences to the
+/// experimental Δp [%], the bound |Ergun − exp| + [`VALIDATION_MARGIN`], and whether ours is within it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Validation {
+    pub ours_vs_experimental: f64,
+    pub ergun_vs_experimental: f64,
+    pub bound: f64,
+    pub met: bool,
+}
+
+/// [`Validation`] of our Δp `dp` [Pa] against the experimental Δp at the paper's velocity
+/// `v_paper` [m/s], Ergun with the paper's a, b, e.
+pub fn validation(dp: f64, v_paper: f64, experimental: f64) -> Validation {
+    let ergun = percent(experimental::paper_layer().pressure_drop(v_paper), experimental);
+    let ours = percent(dp, experimental);
+    let bound = ergun.abs() + VALIDATION_MARGIN;
+    Validation { ours_vs_experimental: ours, ergun_vs_experimental: ergun, bound, met: ours.abs() <= bound }
+}
+
 /// One run of the closed channel at `inflow`: its summary read, its wall time, its failure.
 struct Run {
     case: Case,
@@ -191,9 +210,7 @@ pub fn compute(bar: &ProgressBar) -> Result<(Table, Vec<String>)> {
         }
         let c = &m.output.case;
         let ergun = layer.pressure_drop(c.v_perm);
-        let ergun_exp = percent(layer.pressure_drop(target), r.experimental);
-        let ours_exp = percent(c.dp, r.experimental);
-        let bound = ergun_exp.abs() + VALIDATION_MARGIN;
+        let val = validation(c.dp, target, r.experimental);
         t.push(vec![
             r.inflow_velocity,
             target,
@@ -204,10 +221,11 @@ pub fn compute(bar: &ProgressBar) -> Result<(Table, Vec<String>)> {
             ergun,
             percent(c.dp, ergun),
             r.experimental,
-            ours_exp,
-            ergun_exp,
-            bound,
-            if ours_exp.abs() <= bound { 1.0 } else { 0.0 },
+            val.ours_vs_experimental,
+            val.ergun_vs_experimental,
+            val.bound,
+            // A case not matched to the paper's velocity compares different velocities: not met.
+            if m.met && val.met { 1.0 } else { 0.0 },
             r.paper_numerical,
             percent(c.dp, r.paper_numerical),
             m.runs.len() as f64,
