@@ -186,6 +186,12 @@ impl Fluid {
     }
 }
 
+/// (a + b)/2 of four values: v̄ on a face from v⁰ and v.
+#[inline(always)]
+fn mid4(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]), 0.5 * (a[3] + b[3])]
+}
+
 /// Eq 8 at one node: v⁰ ← v, v ← v + Δt (F + F_ext) / m (`fm` = [F, m] as assembled).
 #[inline(always)]
 fn advance(v: [&mut f64; 3], v0: [&mut f64; 3], fm: &[f64; 4], ext: [f64; 3], dt: f64) {
@@ -214,11 +220,13 @@ impl Fluid {
         let sa = [0, 1, 2].map(|d| 0.25 * dt * g.face_area(d));
         let need_grad = self.mu > 0.0 || self.c_hg > 0.0;
         // v⁰ and v̄ = (v⁰ + v)/2 on node plane x of the rows, sliding along them as in the forces.
+        // Written out, no `array::map`: whether the maps were inlined changed with unrelated
+        // code elsewhere in the crate, and when they were not (main at 982533c: calls and
+        // copies per element) this phase took 2.5× the time at 96³ (spec/performance.md).
         let faces = |rows: &NodeRows, x: usize| {
-            let f0 = [0, 1, 2].map(|c| rows.face(x, &self.v0[c]));
-            let f1 = [0, 1, 2].map(|c| rows.face(x, &self.v[c]));
-            // (Kept as maps: the written-out form of `face3` measured 10 % more instructions here.)
-            let fb = [0, 1, 2].map(|c| [0, 1, 2, 3].map(|a| 0.5 * (f0[c][a] + f1[c][a])));
+            let f0 = rows.face3(x, &self.v0);
+            let f1 = rows.face3(x, &self.v);
+            let fb = [mid4(&f0[0], &f1[0]), mid4(&f0[1], &f1[1]), mid4(&f0[2], &f1[2])];
             (f0, fb)
         };
         for k in 0..nz {
