@@ -410,11 +410,31 @@ impl Fluid {
                 let lines = &mut self.cell_lines[..nb];
                 let flux = &self.vol_flux;
                 // Gather with two ghosts on each side (line index a ↔ buffer a + 2); the lines
-                // of a block are at e0 + b (d1 is x whenever the block is wider than 1).
-                for (b, l) in lines.iter_mut().enumerate() {
-                    gather(&mut l.rho[2..n + 2], &self.rho, e0 + b, sd);
-                    gather(&mut l.e[2..n + 2], &self.e, e0 + b, sd);
-                    gather(&mut l.vol[..=n], &self.vol_flux[d], f0 + b, sd);
+                // of a block are at e0 + b (d1 is x whenever the block is wider than 1). Element
+                // by element across the block, not line by line: the block's values at one a
+                // share a cache line, and a line-by-line gather of a z sweep at 96³ (stride a
+                // multiple of 4 kB, every element in the same L1 set) fetched each cache line
+                // once per line of the block (spec/performance.md).
+                if nb == 1 {
+                    let l = &mut lines[0];
+                    gather(&mut l.rho[2..n + 2], &self.rho, e0, sd);
+                    gather(&mut l.e[2..n + 2], &self.e, e0, sd);
+                    gather(&mut l.vol[..=n], &flux[d], f0, sd);
+                } else {
+                    for a in 0..n {
+                        let at = e0 + a * sd;
+                        let (rho, e) = (&self.rho[at..at + nb], &self.e[at..at + nb]);
+                        for ((l, &r), &e) in lines.iter_mut().zip(rho).zip(e) {
+                            l.rho[a + 2] = r;
+                            l.e[a + 2] = e;
+                        }
+                    }
+                    for a in 0..=n {
+                        let at = f0 + a * sd;
+                        for (l, &v) in lines.iter_mut().zip(&flux[d][at..at + nb]) {
+                            l.vol[a] = v;
+                        }
+                    }
                 }
                 for a in 0..n {
                     for (b, l) in lines.iter_mut().enumerate() {
@@ -437,11 +457,27 @@ impl Fluid {
                 for l in lines.iter_mut() {
                     l.remap(n, periodic, bc, gas, scheme);
                 }
-                for (b, l) in lines.iter().enumerate() {
-                    scatter(&mut self.rho, e0 + b, sd, &l.rho_new[..n]);
-                    scatter(&mut self.e, e0 + b, sd, &l.e_new[..n]);
-                    scatter(&mut self.post_mass, e0 + b, sd, &l.m_new[..n]);
-                    scatter(&mut self.mass_flux, f0 + b, sd, &l.mf[..=n]);
+                if nb == 1 {
+                    let l = &lines[0];
+                    scatter(&mut self.rho, e0, sd, &l.rho_new[..n]);
+                    scatter(&mut self.e, e0, sd, &l.e_new[..n]);
+                    scatter(&mut self.post_mass, e0, sd, &l.m_new[..n]);
+                    scatter(&mut self.mass_flux, f0, sd, &l.mf[..=n]);
+                } else {
+                    for a in 0..n {
+                        let at = e0 + a * sd;
+                        let (rho, e) = (&mut self.rho[at..at + nb], &mut self.e[at..at + nb]);
+                        let m = &mut self.post_mass[at..at + nb];
+                        for (((l, r), e), m) in lines.iter().zip(rho).zip(e).zip(m) {
+                            (*r, *e, *m) = (l.rho_new[a], l.e_new[a], l.m_new[a]);
+                        }
+                    }
+                    for a in 0..=n {
+                        let at = f0 + a * sd;
+                        for (l, f) in lines.iter().zip(&mut self.mass_flux[at..at + nb]) {
+                            *f = l.mf[a];
+                        }
+                    }
                 }
                 t1 += nb;
             }
