@@ -69,6 +69,16 @@ impl Fluid {
         let [nx, ny, nz] = g.n;
         let px = &g.plane[0];
         let cq2 = self.c_quad * self.c_quad;
+        // Without viscosity Q_d is one Q for every axis, and on a grid of equal active h_d the
+        // element's limit is h / (c_eff + max_d max_a |v_d|) and the grid's h / max_e(that
+        // denominator): one square root and no division per element instead of three each (the
+        // same Δt to the bit: rounding is monotone, so the largest denominator gives the
+        // smallest quotient; the element named is the first with the largest denominator, which
+        // differs from the first with the smallest Δt only when two denominators round to one Δt).
+        let hs: Vec<f64> = (0..3).filter(|&d| active[d]).map(|d| g.h[d]).collect();
+        if self.mu == 0.0 && !hs.is_empty() && hs.iter().all(|&h| h == hs[0]) {
+            return self.stable_dt_uniform(hs[0], active, inv4h, cq2);
+        }
         for k in 0..nz {
             for j in 0..ny {
                 // The row's nodes, v sliding along it (as in `lagrange_forces`).
@@ -84,6 +94,56 @@ impl Fluid {
             }
         }
         best
+    }
+
+    /// [`Fluid::stable_dt`] without viscosity on a grid whose active axes share one h.
+    fn stable_dt_uniform(&self, h: f64, active: [bool; 3], inv4h: [f64; 3], cq2: f64) -> StableDt {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let px = &g.plane[0];
+        // The largest c_eff + |v_d| so far, its element and whether the flow term dominated.
+        let (mut den, mut element, mut flow) = (0.0f64, 0usize, false);
+        for k in 0..nz {
+            for j in 0..ny {
+                let rows = g.node_rows(j, k);
+                let mut lo = rows.face3(px[0], &self.v);
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    let hi = rows.face3(px[i + 1], &self.v);
+                    let vl = NodeRows::hex3(&lo, &hi);
+                    lo = hi;
+                    let l = velocity_gradient(&vl, inv4h);
+                    let div = l[0][0] + l[1][1] + l[2][2];
+                    let rho = self.rho[el];
+                    let cs = self.gas.sound_speed(rho, self.p[el]);
+                    let q = if div < 0.0 {
+                        self.c_lin * cs - Q_QUAD_WEIGHT * cq2 * viscosity_length(&l, g.h) * div
+                    } else {
+                        self.c_lin * cs
+                    };
+                    // Q_d = q + 2ν/h_d with ν = μ/ρ = 0: q + 0 as the general form adds it, and
+                    // NaN where ρ = 0 as there (0/0: the element is passed over).
+                    let qd = if rho == 0.0 { f64::NAN } else { q + 0.0 };
+                    let c_eff = qd + (qd * qd + cs * cs).sqrt();
+                    let mut vmax = 0.0f64;
+                    for d in 0..3 {
+                        if active[d] {
+                            for x in vl[d] {
+                                if x.abs() > vmax {
+                                    vmax = x.abs();
+                                }
+                            }
+                        }
+                    }
+                    let s = c_eff + vmax;
+                    if s > den {
+                        (den, element, flow) = (s, el, vmax > c_eff);
+                    }
+                }
+            }
+        }
+        let limit = if flow { StableLimit::Flow } else { StableLimit::Acoustic };
+        StableDt { dt: h / den, limit, element }
     }
 
     /// The stable step of element `el` with nodal velocities `vl`, if below `best`.
