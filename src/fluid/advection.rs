@@ -176,8 +176,9 @@ impl LineScratch {
     }
 }
 
-/// Lines swept together along y and z (see `advect_cells`).
-pub(crate) const BLOCK: usize = 8;
+/// Lines swept together along y and z (see `advect_cells`). 16 rather than 8: 1–4 % less
+/// advection time in each of five paired 7-step 96³ runs (load 2.6–2.9); 32 undecided in noise.
+pub(crate) const BLOCK: usize = 16;
 
 /// One element line of a mass/energy sweep, with two ghost cells on each side
 /// (line index a ↔ buffer index a + 2 for `rho`, `e`, `pre`; faces and outputs unshifted).
