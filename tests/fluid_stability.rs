@@ -132,22 +132,29 @@ fn measure_true_limits() {
     if only.is_empty() || only.split(',').any(|o| o == "cold_violent_gas") {
         // Eight states (the positivity test's proptest draws eight); the smallest limit counts.
         // Bound: 10× the initial largest speed 1 m/s.
-        let rs: Vec<f64> = (1..=8).map(|seed| limit_of(|r| bounded_from(cold_violent_gas(seed), r, 60, 10.0))).collect();
+        let rs: Vec<f64> =
+            (1..=8).map(|seed| limit_of(|r| bounded_from(cold_violent_gas(seed), r, 60, 10.0))).collect();
         let min = rs.iter().copied().fold(f64::INFINITY, f64::min);
         println!("cold_violent_gas: largest bounded r = {min:.3} (60 steps; seeds 1-8: {rs:.3?})");
     }
 }
 
-/// Both sides of the measured limit (C80: r = 1.03 on the acoustic wave, 2.26 on Sod, 2.31 on
-/// Toro 3): the estimate itself (r = 1, the run's safety 1) stays bounded, and steps above the
-/// limit (r 6–7 % past it, well past the bisection's 0.5 %) do not.
+/// Both sides of the measured limit (C80, C81, β = 0.75: r = 1.03 on the acoustic wave, 1.785 on
+/// Sod, 1.840 on Toro 3, 1.443 on the cold gas's state 2): the estimate itself (r = 1, the run's
+/// safety 1) stays bounded, and steps above the limit (r 6–7 % past it, well past the
+/// bisection's 0.5 %) do not. The cold gas at r = 1 in all eight states: the problem where a
+/// lighter quadratic q failed (C80).
 #[test]
 fn bounded_at_the_estimate_unbounded_past_the_measured_limit() {
     for (name, steps, vb, above) in
-        [("acoustic_wave", 1000, 0.25, 1.1), ("sod_x", 600, 9.3, 2.4), ("strong_shock", 600, 196.0, 2.45)]
+        [("acoustic_wave", 1000, 0.25, 1.1), ("sod_x", 600, 9.3, 1.9), ("strong_shock", 600, 196.0, 1.96)]
     {
         let s = spec(name);
         assert!(bounded(&s, 1.0, steps, vb), "{name}: unbounded at the estimate");
         assert!(!bounded(&s, above, steps, vb), "{name}: still bounded at {above} × the estimate");
     }
+    for seed in 1..=8 {
+        assert!(bounded_from(cold_violent_gas(seed), 1.0, 60, 10.0), "cold gas {seed}: unbounded at the estimate");
+    }
+    assert!(!bounded_from(cold_violent_gas(2), 1.54, 60, 10.0), "cold gas 2: still bounded at 1.54 × the estimate");
 }

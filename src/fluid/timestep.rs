@@ -2,7 +2,8 @@
 //!
 //! Per element, along every axis d that can carry a wave (see `Grid::is_trivial_axis`):
 //! Δt_d = h_d / (Q_d + √(Q_d² + c²) + max_a |v_d,a|), max over the element's nodes, with
-//! Q_d = C_l c + β C_q² l max(−div v, 0) + 2ν/h_d, β = [`Q_QUAD_WEIGHT`] = 1 (measured, C80).
+//! Q_d = C_l c + β C_q² l max(−div v, 0) + 2ν/h_d, β = [`Q_QUAD_WEIGHT`] = 0.75 (measured, C80,
+//! C81).
 //! This is LS-DYNA's form of the
 //! critical step of a damped explicit element, Δt ≤ (2/ω)(√(1 + ξ²) − ξ): the artificial
 //! viscosity and the Newtonian viscosity of Eq 5 both damp, and the longitudinal stress 2μ ∂u/∂x
@@ -50,14 +51,14 @@ pub struct StableDt {
     pub element: usize,
 }
 
-/// β, the weight of the quadratic artificial viscosity in the estimate's Q (C80): 1, LS-DYNA's
-/// form. Measured (tests/fluid_stability.rs, spec/fluid.md "Stable time step"): steps of r × the
-/// estimate stay bounded up to r = 1.03 on an acoustic wave and 1.6–2.3 on shocked problems (Sod,
-/// Toro 123 and 3, Noh, the bench box). β = 0.5 (r = 1.03–1.42 there) was tried and reverted: a
-/// cold gas in violent random motion (tests/fluid_remap_positivity.rs), where the quadratic q
-/// dominates Q and the damped-element limit h/(2Q) is the true one, went to p < 0 in its first
-/// step at 0.9 × that estimate.
-pub const Q_QUAD_WEIGHT: f64 = 1.0;
+/// β, the weight of the quadratic artificial viscosity in the estimate's Q (C80, C81): 0.75.
+/// Measured (tests/fluid_stability.rs, spec/fluid.md "Stable time step"): steps of r × the
+/// estimate stay bounded up to r = 1.03 on an acoustic wave (the sharp case, any β) and
+/// 1.44–1.84 on the shocked problems (Sod, Toro 123 and 3, Noh, the bench box and the cold, violently
+/// moving gas of tests/fluid_remap_positivity.rs); with β = 1 (LS-DYNA's form) 1.61–2.31. β = 0.5
+/// was tried and reverted (C80): the cold gas, where the quadratic q dominates Q, went to p < 0
+/// in its first step at 0.9 × that estimate.
+pub const Q_QUAD_WEIGHT: f64 = 0.75;
 
 impl Fluid {
     /// The stable time step of the current state.

@@ -100,7 +100,7 @@ impl Column {
         self.at_node(&self.masses(), k)
     }
 
-    /// The raw stable step of C80 (the long axis; see the module comment).
+    /// The raw stable step of C80/C81 (the long axis; see the module comment).
     pub fn stable_dt(&self) -> f64 {
         let mut dt = f64::INFINITY;
         for i in 0..self.n {
@@ -108,7 +108,8 @@ impl Column {
             let c = (self.gamma * self.p[i] / self.rho[i]).sqrt();
             let div = (self.v[b] - self.v[a]) / self.h;
             // l = Σ h_d |L_dd| / Σ |L_dd| = h: only the long axis's L_dd is non-zero.
-            let q = self.cl * c + self.cq * self.cq * self.h * (-div).max(0.0);
+            // β = 0.75 on the quadratic term (spec/fluid.md "Stable time step", C81).
+            let q = self.cl * c + 0.75 * self.cq * self.cq * self.h * (-div).max(0.0);
             let vmax = self.v[a].abs().max(self.v[b].abs());
             dt = dt.min(self.h / (q + (q * q + c * c).sqrt() + vmax));
         }

@@ -272,7 +272,9 @@ impl Fluid3 {
             let l = self.gradient(&nodes, &self.v);
             let div = l[0][0] + l[1][1] + l[2][2];
             let c = (self.gamma * self.p[el] / self.rho[el]).sqrt();
-            let q = if div < 0.0 { self.cl * c - self.cq * self.cq * self.length(&l) * div } else { self.cl * c };
+            // β = 0.75 on the quadratic term (spec/fluid.md "Stable time step", C81).
+            let q =
+                if div < 0.0 { self.cl * c - 0.75 * self.cq * self.cq * self.length(&l) * div } else { self.cl * c };
             for d in 0..3 {
                 let vmax = nodes.iter().map(|&k| self.v[k][d].abs()).fold(0.0, f64::max);
                 dt = dt.min(self.h[d] / (q + (q * q + c * c).sqrt() + vmax));
