@@ -66,9 +66,6 @@ impl Fluid {
         let g = &self.grid;
         let active = [0, 1, 2].map(|d| !g.is_trivial_axis(d, &self.bc));
         let inv4h = [0.25 / g.h[0], 0.25 / g.h[1], 0.25 / g.h[2]];
-        let mut best = StableDt { dt: f64::INFINITY, limit: StableLimit::Acoustic, element: 0 };
-        let [nx, ny, nz] = g.n;
-        let px = &g.plane[0];
         let cq2 = self.c_quad * self.c_quad;
         // Without viscosity Q_d is one Q for every axis, and on a grid of equal active h_d the
         // element's limit is h / (c_eff + max_d max_a |v_d|) and the grid's h / max_e(that
@@ -80,6 +77,15 @@ impl Fluid {
         if self.mu == 0.0 && !hs.is_empty() && hs.iter().all(|&h| h == hs[0]) {
             return self.stable_dt_uniform(hs[0], active, inv4h, cq2);
         }
+        self.stable_dt_general(active, inv4h, cq2)
+    }
+
+    /// [`Fluid::stable_dt`] element by element and axis by axis (any viscosity and grid).
+    fn stable_dt_general(&self, active: [bool; 3], inv4h: [f64; 3], cq2: f64) -> StableDt {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let px = &g.plane[0];
+        let mut best = StableDt { dt: f64::INFINITY, limit: StableLimit::Acoustic, element: 0 };
         for k in 0..nz {
             for j in 0..ny {
                 // The row's nodes, v sliding along it (as in `lagrange_forces`).
@@ -199,6 +205,52 @@ impl Fluid {
                 };
                 *best = StableDt { dt, limit, element: el };
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fluid::{BoundariesSpec, BoundarySpec, FluidSpec, GridSpec, StateSpec};
+
+    /// The fast path of `stable_dt` (no viscosity, equal h) gives the general loop's Δt to the
+    /// bit, and its element and limit, on random states with compression, expansion and flows
+    /// faster than sound.
+    #[test]
+    fn uniform_path_equals_the_general_loop() {
+        let mut x = 7u64;
+        let mut uniform = move |lo: f64, hi: f64| {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for case in 0..20 {
+            let grid = GridSpec { origin: [0.0; 3], lengths: [0.875, 0.75, 0.625], nx: 7, ny: 6, nz: 5 };
+            let mut spec = FluidSpec::uniform(grid, StateSpec::new(1.0, 1.0, [0.0; 3]));
+            spec.boundaries = BoundariesSpec::all(BoundarySpec::Wall);
+            let mut f = Fluid::new(&spec).unwrap();
+            let gas = f.gas();
+            // Speeds from well below to well above the sound speeds (case-dependent scale).
+            let (vs, ps) = (10f64.powf(uniform(-3.0, 1.0)), 10f64.powf(uniform(-2.0, 1.0)));
+            for el in 0..f.grid().num_elements() {
+                let rho = uniform(0.1, 2.0);
+                f.set_element_state(el, rho, gas.energy(rho, ps * uniform(0.01, 1.0)));
+            }
+            let v: Vec<[f64; 3]> =
+                (0..f.grid().num_nodes()).map(|_| [0, 1, 2].map(|_| vs * uniform(-1.0, 1.0))).collect();
+            let g = f.grid().clone();
+            f.set_velocities_with(|p| {
+                let ijk = [0, 1, 2].map(|d| ((p[d] - g.origin[d]) / g.h[d]).round() as usize);
+                v[g.node(ijk[0], ijk[1], ijk[2])]
+            });
+            // h = 0.125 exactly on every axis: `stable_dt` takes the uniform path.
+            assert!(g.h == [0.125; 3]);
+            let inv4h = [0.25 / g.h[0], 0.25 / g.h[1], 0.25 / g.h[2]];
+            let cq2 = f.c_quad * f.c_quad;
+            let fast = f.stable_dt();
+            let general = f.stable_dt_general([true; 3], inv4h, cq2);
+            assert_eq!(fast.dt.to_bits(), general.dt.to_bits(), "case {case}: {fast:?} against {general:?}");
+            assert_eq!((fast.element, fast.limit), (general.element, general.limit), "case {case}");
         }
     }
 }
