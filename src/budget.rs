@@ -191,9 +191,11 @@ pub fn output_estimate(scene: &Scene, steps: f64, history_columns: usize) -> Out
 /// finite but absurd growth is caught before it turns into inf and NaN.
 pub const RUNAWAY: f64 = 1e60;
 
-/// True for columns where +inf means "no limit" (a stable step that does not exist).
+/// True for columns where +inf means "no limit" (a stable step that does not exist): a time [s]
+/// named a step or a limit. The unit is part of the test because the part's name comes first
+/// (`width_kinetic_energy [J]`, `bandwidth_max_tension [N]` must stay watched).
 fn may_be_infinite(column: &str) -> bool {
-    column.contains("dt") || column.contains("limit")
+    column.ends_with("[s]") && (column.contains("dt") || column.contains("limit"))
 }
 
 /// Watches the history rows for values that are not finite or beyond [`RUNAWAY`].

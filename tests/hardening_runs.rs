@@ -99,6 +99,15 @@ fn runaway_growth_is_caught() {
     assert!(d.contains("shell_kinetic_energy [J]") && d.contains("runaway"), "{d}");
     assert!(w.check(&[1.0, f64::NAN, 1e-5]).is_some());
     assert!(w.check(&[1.0, f64::INFINITY, 1e-5]).is_some(), "an infinite energy is not a missing limit");
+    // A part whose name holds "dt" or "limit" (its columns begin with it): only its steps may be +inf.
+    let cols: Vec<String> =
+        ["time [s]", "width_kinetic_energy [J]", "limit_line_max_tension [N]", "width_stable_dt [s]"]
+            .map(String::from)
+            .to_vec();
+    let w = Runaway::new(&cols);
+    assert!(w.check(&[1.0, 1.0, 1.0, f64::INFINITY]).is_none(), "a missing limit");
+    assert!(w.check(&[1.0, f64::INFINITY, 1.0, 1e-5]).is_some(), "an infinite energy of the part `width`");
+    assert!(w.check(&[1.0, 1.0, f64::INFINITY, 1e-5]).is_some(), "an infinite tension of the part `limit_line`");
     // Growth: t² from rest passes; 165x in a step to above every energy of the step before stops.
     let cols: Vec<String> = ["time [s]", "kinetic_energy [J]", "internal_energy [J]"].map(String::from).to_vec();
     let mut g = Growth::new(&cols);
