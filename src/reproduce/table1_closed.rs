@@ -48,7 +48,7 @@ pub const COLUMNS: [&str; 25] = [
     "ours_vs_paper_numerical [%]",
     "inflow_runs [-]",
     "mass_balance_window [-]",
-    "shell_kinetic_energy_last_quarter_over_peak [-]",
+    "membrane_kinetic_energy_last_quarter_over_peak [-]",
     "dt_min [s]",
     "dt_max [s]",
     "steps [-]",
