@@ -143,7 +143,7 @@ pub struct Validation {
     pub met: bool,
 }
 
-/// [`Validation`] of our Δp `dp` [Pa] against the experimental Δp at the paper's velocity
+/// [`Validation`] of our Δp `dp` \[Pa\] against the experimental Δp at the paper's velocity
 /// `v_paper` [m/s], Ergun with the paper's a, b, e.
 pub fn validation(dp: f64, v_paper: f64, experimental: f64) -> Validation {
     let ergun = percent(experimental::paper_layer().pressure_drop(v_paper), experimental);
