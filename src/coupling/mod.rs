@@ -30,6 +30,7 @@ pub mod measure;
 use crate::porous::PorousLayer;
 use crate::shell::Shell;
 use nalgebra::Vector3;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// The fluid side as the coupling sees it: master points, nodal velocities and masses, a way to
@@ -140,6 +141,8 @@ pub struct Coupling {
     /// The other couplings' total weights Σ_s N_is at fluid nodes their located pairs share with
     /// this one's (C100): counted in the reduced masses of the explicit limit. Empty alone.
     shared: BTreeMap<usize, f64>,
+    /// Scratch of [`Coupling::reduced_masses`]: an index by fluid node, all usize::MAX between calls.
+    slot: RefCell<Vec<usize>>,
 }
 
 /// One structure node's pair data for a step.
@@ -197,6 +200,7 @@ impl Coupling {
             located: None,
             locations: Default::default(),
             shared: BTreeMap::new(),
+            slot: RefCell::new(Vec::new()),
         }
     }
 
@@ -217,7 +221,7 @@ impl Coupling {
     pub fn share(&mut self, others: BTreeMap<usize, f64>, shell: &Shell, medium: &dyn Medium) {
         self.shared = others;
         if let Some((pairs, m_r)) = &mut self.located {
-            *m_r = Self::reduced_masses(pairs, shell, &shell.mass, medium, Some(&self.shared));
+            *m_r = Self::reduced_masses(pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
         }
     }
 
@@ -226,7 +230,7 @@ impl Coupling {
     /// changes (the model does at the end of each step); without it, each of those locates anew.
     pub fn locate_now(&mut self, shell: &Shell, medium: &dyn Medium) {
         let pairs = self.locate(shell, medium);
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared));
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
         self.located = Some((pairs, m_r));
     }
 
@@ -273,25 +277,39 @@ impl Coupling {
         shell_mass: &[f64],
         medium: &dyn Medium,
         others: Option<&BTreeMap<usize, f64>>,
+        slot: &RefCell<Vec<usize>>,
     ) -> Vec<f64> {
-        // W_i per distinct fluid node, and each pair's nodes as indices into it (one map look-up each).
-        let mut index = std::collections::BTreeMap::new();
+        // W_i per distinct fluid node, and each pair's nodes as indices into it: `slot[n]` is fluid
+        // node n's index during the call (usize::MAX otherwise, reset before the end), a buffer
+        // kept by the coupling instead of a map built twice a step. W_i sums in pair order as before.
+        let mut slot = slot.borrow_mut();
         let mut total: Vec<f64> = Vec::new();
         let locs: Vec<[usize; 8]> = pairs
             .iter()
             .map(|p| {
                 let mut loc = [0; 8];
-                for (i, l) in loc.iter_mut().enumerate().take(p.as_ref().map_or(0, |p| p.count)) {
-                    let p = p.as_ref().expect("counted above");
-                    *l = *index.entry(p.nodes[i]).or_insert_with(|| {
+                let Some(p) = p else { return loc };
+                for (i, l) in loc.iter_mut().enumerate().take(p.count) {
+                    let n = p.nodes[i];
+                    if n >= slot.len() {
+                        slot.resize(n + 1, usize::MAX);
+                    }
+                    if slot[n] == usize::MAX {
+                        slot[n] = total.len();
                         total.push(0.0);
-                        total.len() - 1
-                    });
+                    }
+                    *l = slot[n];
                     total[*l] += p.weights[i];
                 }
                 loc
             })
             .collect();
+        for p in pairs.iter().flatten() {
+            for &n in &p.nodes[..p.count] {
+                slot[n] = usize::MAX;
+            }
+        }
+        drop(slot);
         pairs
             .iter()
             .enumerate()
@@ -325,7 +343,7 @@ impl Coupling {
             Some((p, m)) => (p, m),
             None => {
                 let pairs = self.locate(shell, medium);
-                let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared));
+                let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
                 fresh = (pairs, m_r);
                 (&fresh.0, &fresh.1)
             }
@@ -386,7 +404,8 @@ impl Coupling {
         let (v_star, m_eff) = if constrained { shell.predictor(dt) } else { (Vec::new(), shell.mass.clone()) };
         // The implicit and wall solves take their own pairs' masses (later couplings see their
         // impulses, C100); the explicit drag's limit counts the other couplings' too.
-        let m_r = Self::reduced_masses(&pairs, shell, &m_eff, medium, (!constrained).then_some(&self.shared));
+        let m_r =
+            Self::reduced_masses(&pairs, shell, &m_eff, medium, (!constrained).then_some(&self.shared), &self.slot);
         let (mut max_w, mut limit) = (0.0_f64, f64::INFINITY);
         let mut impulse = vec![0.0; pairs.len()];
         for (s, p) in pairs.iter().enumerate() {
@@ -438,7 +457,7 @@ impl Coupling {
         for (s, p) in pairs.iter().enumerate() {
             self.active[s] = p.is_some();
         }
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, None);
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, None, &self.slot);
         let mut impulse = vec![0.0; pairs.len()];
         let v_now = shell.v.clone();
         let mass = shell.mass.clone();

@@ -107,7 +107,10 @@ impl Grid {
     /// The 8 nodes of element `e` in local order (see the module header).
     pub fn element_nodes(&self, e: usize) -> [usize; 8] {
         let [i, j, k] = self.elem_ijk(e);
-        OFFSET.map(|o| self.plane[0][i + o[0]] + self.plane[1][j + o[1]] + self.plane[2][k + o[2]])
+        // OFFSET written out: its `map` was left as calls (callgrind, the coupling's master points).
+        let [px, py, pz] = &self.plane;
+        let (x0, x1, y0, y1, z0, z1) = (px[i], px[i + 1], py[j], py[j + 1], pz[k], pz[k + 1]);
+        [x0 + y0 + z0, x1 + y0 + z0, x1 + y1 + z0, x0 + y1 + z0, x0 + y0 + z1, x1 + y0 + z1, x1 + y1 + z1, x0 + y1 + z1]
     }
 
     /// Centre of element `e` \[m\].

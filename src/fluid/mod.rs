@@ -360,11 +360,22 @@ impl Fluid {
     /// Lumped nodal masses m_n = Σ ρ_e V / 8 over the element slots of each node.
     pub(crate) fn update_nodal_mass(&mut self) {
         self.mass.iter_mut().for_each(|m| *m = 0.0);
-        let v8 = 0.125 * self.grid.volume();
-        for el in 0..self.grid.num_elements() {
-            let m = v8 * self.rho[el];
-            for node in self.grid.element_nodes(el) {
-                self.mass[node] += m;
+        let g = &self.grid;
+        let v8 = 0.125 * g.volume();
+        let [nx, ny, nz] = g.n;
+        let px = &g.plane[0];
+        // The element order of `el` and each element's nodes in local order, as
+        // Grid::element_nodes gives them (its map over offsets took 90 % of this pass), so the
+        // sums are the same to the bit.
+        for k in 0..nz {
+            for j in 0..ny {
+                let rows = g.node_rows(j, k);
+                for i in 0..nx {
+                    let m = v8 * self.rho[i + nx * (j + ny * k)];
+                    for node in rows.nodes(px[i], px[i + 1]) {
+                        self.mass[node] += m;
+                    }
+                }
             }
         }
     }
