@@ -199,6 +199,31 @@ impl Case {
     }
 }
 
+/// One channel run: its summary read as a [`Case`], its wall time \[s\], and the time it went
+/// unstable (NaN if it did not).
+pub(crate) struct CaseRun {
+    pub case: Case,
+    pub wall: f64,
+    pub unstable_at: f64,
+}
+
+/// Runs `scene`; a run that goes unstable keeps its last good state's values, and its diagnosis
+/// goes into `failures` under `label`. Any other failure is an error.
+pub(crate) fn run_case(scene: &Scene, label: &str, failures: &mut Vec<String>) -> Result<CaseRun> {
+    let start = Instant::now();
+    let out = crate::run::run(scene, None, false)?;
+    let wall = start.elapsed().as_secs_f64();
+    let unstable_at = match out.failure {
+        Some(Error::Unstable { time, diagnosis, .. }) => {
+            failures.push(format!("{label}: unstable at t = {time:.3} s: {diagnosis}"));
+            time
+        }
+        Some(e) => return Err(e),
+        None => f64::NAN,
+    };
+    Ok(CaseRun { case: Case::read(&out.summary)?, wall, unstable_at })
+}
+
 /// Runs the five cases `way`.
 pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> {
     if way == Way::Closed {
@@ -210,23 +235,8 @@ pub fn compute_way(way: Way, bar: &ProgressBar) -> Result<(Table, Vec<String>)> 
     for r in experimental::table1() {
         bar.set_message(format!("{}, inflow {} m/s", way.name(), r.inflow_velocity));
         let scene = scene_for(r.inflow_velocity, way)?;
-        let start = Instant::now();
-        let out = crate::run::run(&scene, None, false)?;
-        let wall = start.elapsed().as_secs_f64();
-        // A case that goes unstable keeps its last good state's values and says when it stopped.
-        let unstable_at = match out.failure {
-            Some(crate::error::Error::Unstable { time, diagnosis, .. }) => {
-                failures.push(format!(
-                    "{}, inflow {} m/s: unstable at t = {time:.3} s: {diagnosis}",
-                    way.name(),
-                    r.inflow_velocity
-                ));
-                time
-            }
-            Some(e) => return Err(e),
-            None => f64::NAN,
-        };
-        let c = Case::read(&out.summary)?;
+        let label = format!("{}, inflow {} m/s", way.name(), r.inflow_velocity);
+        let CaseRun { case: c, wall, unstable_at } = run_case(&scene, &label, &mut failures)?;
         let (v, dp) = (c.v_perm, c.dp);
         let ergun = layer.pressure_drop(v);
         // Ergun's own difference at the experimental point's velocity (the validation's yardstick).

@@ -5,15 +5,14 @@
 //! "Validation at the paper's velocities"; closure C117). `table1_closed.csv`.
 
 use super::percent;
-use super::table1::Case;
-use crate::error::{Error, Result};
+use super::table1::{run_case, CaseRun};
+use crate::error::Result;
 use crate::experimental;
 use crate::output::Table;
 use crate::scene::Scene;
 use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::time::Instant;
 
 /// The closed channel (inflow 4 m/s in the file).
 pub const SCENE: &str = include_str!("../../fixtures/scenes/channel_closed.toml");
@@ -152,30 +151,12 @@ pub fn validation(dp: f64, v_paper: f64, experimental: f64) -> Validation {
     Validation { ours_vs_experimental: ours, ergun_vs_experimental: ergun, bound, met: ours.abs() <= bound }
 }
 
-/// One run of the closed channel at `inflow`: its summary read, its wall time, its failure.
-struct Run {
-    case: Case,
-    wall: f64,
-    unstable_at: f64,
-}
-
-fn run_closed(inflow: f64, failures: &mut Vec<String>) -> Result<(f64, Run)> {
-    let scene = scene(inflow)?;
-    let start = Instant::now();
-    let out = crate::run::run(&scene, None, false)?;
-    let wall = start.elapsed().as_secs_f64();
-    let unstable_at = match out.failure {
-        Some(Error::Unstable { time, diagnosis, .. }) => {
-            failures.push(format!("closed, inflow {inflow:.4} m/s: unstable at t = {time:.3} s: {diagnosis}"));
-            time
-        }
-        Some(e) => return Err(e),
-        None => f64::NAN,
-    };
-    let case = Case::read(&out.summary)?;
+/// One run of the closed channel at `inflow`: its steady v_perm (NaN if not steady) and the run.
+fn run_closed(inflow: f64, failures: &mut Vec<String>) -> Result<(f64, CaseRun)> {
+    let run = run_case(&scene(inflow)?, &format!("closed, inflow {inflow:.4} m/s"), failures)?;
     // An unsteady or failed run is no steady v_perm: NaN ends the search for this case.
-    let v = if case.steady_time.is_finite() { case.v_perm } else { f64::NAN };
-    Ok((v, Run { case, wall, unstable_at }))
+    let v = if run.case.steady_time.is_finite() { run.case.v_perm } else { f64::NAN };
+    Ok((v, run))
 }
 
 /// Runs the five cases: per case the inflow matched to the paper's v_perm; one row of [`COLUMNS`].
