@@ -233,17 +233,38 @@ pub const GROWTH_OVER_SCALE: f64 = 10.0;
 /// multiplies them by orders of magnitude per step, physics does not (a start from rest grows
 /// like t², a factor 4 from the first step to the second). An energy that jumps by more than
 /// [`GROWTH`] in one step to more than [`GROWTH_OVER_SCALE`] times the largest energy of the step
-/// before stops the run, long before it reaches [`RUNAWAY`].
+/// before stops the run, long before it reaches [`RUNAWAY`]. An energy is judged only from a
+/// value at or above the watch's floor (closures C120): below it, it is round-off.
 pub struct Growth {
     energies: Vec<(usize, String)>,
     previous: Option<Vec<f64>>,
+    floor: f64,
 }
 
 impl Growth {
+    /// Every energy judged (floor 0).
     pub fn new(columns: &[String]) -> Self {
+        Self::with_floor(columns, 0.0)
+    }
+
+    /// An energy is judged only when its value of the step before is at least `floor` \[J\].
+    pub fn with_floor(columns: &[String], floor: f64) -> Self {
         let energies =
             columns.iter().enumerate().filter(|(_, c)| c.ends_with("[J]")).map(|(j, c)| (j, c.clone())).collect();
-        Self { energies, previous: None }
+        Self { energies, previous: None, floor }
+    }
+
+    /// The round-off floor of a model (C120): [`f64::EPSILON`] × the largest |energy| of its
+    /// history row `row` (columns `columns`) at t = 0. A fabric at rest in a fluid at rest first
+    /// moves by round-off of the fluid's energies, from 1e-33 J up by orders of magnitude a step.
+    pub fn round_off_floor(columns: &[String], row: &[f64]) -> f64 {
+        let largest = columns
+            .iter()
+            .zip(row)
+            .filter(|(c, v)| c.ends_with("[J]") && v.is_finite())
+            .map(|(_, v)| v.abs())
+            .fold(0.0, f64::max);
+        f64::EPSILON * largest
     }
 
     /// The diagnosis when an energy of `row` grew like a runaway since the last row given.
@@ -252,7 +273,7 @@ impl Growth {
         let verdict = self.previous.as_ref().and_then(|prev| {
             let scale = prev.iter().copied().fold(0.0, f64::max);
             self.energies.iter().zip(now.iter().zip(prev)).find_map(|((_, c), (&e, &p))| {
-                (p > 0.0 && e > GROWTH * p && e > GROWTH_OVER_SCALE * scale).then(|| {
+                (p > 0.0 && p >= self.floor && e > GROWTH * p && e > GROWTH_OVER_SCALE * scale).then(|| {
                     format!(
                         "`{c}` grew from {p:e} to {e:e} in one step (more than {GROWTH}x, and {GROWTH_OVER_SCALE}x every energy of the step before): runaway growth"
                     )

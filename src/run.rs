@@ -130,6 +130,8 @@ fn advance(scene: &Scene, model: &mut Model, stop_after: Option<usize>, sink: &m
     let replay = stop_after.is_some();
     let record = !replay;
     let row = model.history_row(0.0, 0.0);
+    // Energies below round-off of the model's own at t = 0 are not judged (C120).
+    let floor = crate::budget::Growth::round_off_floor(&model.history_columns(), &row);
     if record {
         let mut history = Table::new(model.history_columns());
         history.push(row);
@@ -144,7 +146,7 @@ fn advance(scene: &Scene, model: &mut Model, stop_after: Option<usize>, sink: &m
         p.name() != "fluid"
     }
     let part_columns: Vec<String> = model.parts().iter().filter(watched).flat_map(|p| p.history_columns()).collect();
-    let mut growth = crate::budget::Growth::new(&part_columns);
+    let mut growth = crate::budget::Growth::with_floor(&part_columns, floor);
     let part_watch = crate::budget::Runaway::new(&part_columns);
     let part_row =
         |m: &Model, t: f64| -> Vec<f64> { m.parts().iter().filter(watched).flat_map(|p| p.history_row(t)).collect() };

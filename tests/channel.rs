@@ -94,10 +94,12 @@ fn golden_reduced_channel_agrees_with_ergun_and_the_full_channel() {
 }
 
 /// `reproduce table1`'s three ways (C116) build the scenes they say, from channel_paper.toml: the
-/// inflow in both places, the drag update, and for the paper's way its fixed 55 µs with the check off.
+/// inflow, the drag update, and for the paper's way its fixed 55 µs and its start from rest with the
+/// inflow ramped (C120); the others start with the channel moving at the inflow.
 #[test]
 fn table1_ways_build_their_scenes() {
-    use porous_fsi::reproduce::table1::{scene_for, Way, PAPER_DT};
+    use porous_fsi::fluid::config::BoundarySpec;
+    use porous_fsi::reproduce::table1::{scene_for, Way, PAPER_DT, PAPER_DT_RAMP};
     use porous_fsi::scene::DragUpdate;
     for way in Way::ALL {
         let s = scene_for(30.0, way).unwrap();
@@ -105,14 +107,46 @@ fn table1_ways_build_their_scenes() {
         let explicit = matches!(way, Way::AutoExplicit | Way::PaperDt);
         assert_eq!(c.drag_update == DragUpdate::Explicit, explicit, "{way:?}");
         assert_eq!(s.run.dt, (way == Way::PaperDt).then_some(PAPER_DT), "{way:?}");
-        assert_eq!(s.run.allow_unstable_dt, way == Way::PaperDt, "{way:?}");
+        assert!(!s.run.allow_unstable_dt, "{way:?}");
         let f = s.fluid.as_ref().unwrap();
-        assert_eq!(f.initial.velocity, [0.0, 0.0, 30.0], "{way:?}");
+        let BoundarySpec::Inflow(inflow) = &f.boundaries.z_min else { panic!("{way:?}: z_min is not an inflow") };
+        assert_eq!(inflow.velocity, [0.0, 0.0, 30.0], "{way:?}");
+        assert_eq!(inflow.ramp_time, (way == Way::PaperDt).then_some(PAPER_DT_RAMP), "{way:?}");
+        let start = if way == Way::PaperDt { 0.0 } else { 30.0 };
+        assert_eq!(f.initial.velocity, [0.0, 0.0, start], "{way:?}");
         // The closed channel has no reservoir layer; the paper's set-up has one.
         assert_eq!(f.ambient.is_empty(), way == Way::Closed, "{way:?}");
     }
     assert_eq!(Way::parse_list("all").unwrap(), Way::ALL.to_vec());
     assert_eq!(Way::parse_list("paper-dt,implicit,paper-dt").unwrap(), vec![Way::PaperDt, Way::Implicit]);
+}
+
+/// The paper's-Δt way's start (C120) at 30 m/s and 55 µs: the channel moving at the inflow over the
+/// fabric at rest puts the explicit drag past its limit (C61) and crashes in its first 0.05 s; from
+/// rest with the inflow ramped, the run passes the start and the ramp (0.3 s, v_perm ≈ 5 m/s of the
+/// steady 5.86 m/s) with the fabric moving.
+#[test]
+fn paper_dt_start_from_rest_survives_where_the_moving_start_crashes() {
+    use porous_fsi::error::Error;
+    use porous_fsi::reproduce::table1::{scene_for, Way, PAPER_DT};
+    let mut ramped = scene_for(30.0, Way::PaperDt).unwrap();
+    ramped.run.end_time = 0.3;
+    let out = run::run(&ramped, None, false).unwrap();
+    assert!(out.failure.is_none(), "{:?}", out.failure);
+    let s = |n: &str| out.summary.column(n).unwrap_or_else(|| panic!("no column {n}"))[0];
+    // The flow established through the membrane at 0.3 s (4.99 m/s measured, C120): above 3 m/s,
+    // below the steady 5.86 m/s.
+    let v = s("membrane_flow_permeability_velocity [m/s]");
+    assert!(v > 3.0 && v < 5.86, "v_perm {v} at 0.3 s");
+    assert!(s("membrane_kinetic_energy_peak [J]") > 1.0, "the fabric moved");
+    // The same scene started as the other ways start: the channel moving at 30 m/s at t = 0.
+    let mut moving = scene_for(30.0, Way::AutoExplicit).unwrap();
+    (moving.run.dt, moving.run.allow_unstable_dt, moving.run.end_time) = (Some(PAPER_DT), true, 0.3);
+    let out = run::run(&moving, None, false).unwrap();
+    match out.failure {
+        Some(Error::Unstable { time, .. }) => assert!(time < 0.1, "unstable at {time} s"),
+        other => panic!("the moving start at 55 us should crash early: {other:?}"),
+    }
 }
 
 /// The inflow search of `reproduce table1 --way closed` (C117) on curves whose answer is known:

@@ -120,6 +120,20 @@ fn runaway_growth_is_caught() {
     let mut g = Growth::new(&cols);
     assert!(g.check(&[0.0, 1e-20, 1e5]).is_none());
     assert!(g.check(&[1.0, 1e-3, 1e5]).is_none());
+    // C120: the floor is f64::EPSILON x the largest |energy| of the t = 0 row, fluid included, other
+    // columns not; a fabric leaving rest by round-off (the paper channel from rest: 1.4e-33 J, then
+    // 2.8e-24 J a step later) is not judged until its previous value reaches the floor.
+    let all: Vec<String> =
+        ["time [s]", "fluid_internal_energy [J]", "fluid_mass [kg]", "kinetic_energy [J]"].map(String::from).to_vec();
+    let floor = Growth::round_off_floor(&all, &[0.0, -8.2e8, 3.9e3, 0.0]);
+    assert_eq!(floor, f64::EPSILON * 8.2e8);
+    let mut g = Growth::with_floor(&cols, floor);
+    for (k, row) in [[0.0, 0.0, 0.0], [1.0, 1.4e-33, 0.0], [2.0, 2.8e-24, 0.0], [3.0, 1e-8, 0.0]].iter().enumerate() {
+        assert!(g.check(row).is_none(), "row {k}: below the floor {floor:e}");
+    }
+    assert!(g.check(&[4.0, 1e-6, 0.0]).is_none(), "100x from below the floor");
+    let d = g.check(&[5.0, 1e-3, 0.0]).expect("1000x from above the floor");
+    assert!(d.contains("kinetic_energy [J]"), "{d}");
 }
 
 /// The membrane at 3.6x its stable step: the energies grew to 4e134 J in 13 steps and the summary

@@ -36,6 +36,10 @@ pub enum Way {
 /// The paper's time step \[s\] ("Δt = 55 µs", cut by hand "to prevent the run from crash").
 pub const PAPER_DT: f64 = 5.5e-5;
 
+/// The paper's-Δt way's start (C120): the air at rest, the inflow ramped from 0 over this time \[s\]
+/// (g(t) of Eq 6), about one sound transit of the 30 m channel (87 ms).
+pub const PAPER_DT_RAMP: f64 = 0.1;
+
 impl Way {
     pub const ALL: [Way; 4] = [Way::Implicit, Way::AutoExplicit, Way::PaperDt, Way::Closed];
 
@@ -120,7 +124,8 @@ pub fn scene(v: f64) -> Result<Scene> {
 
 /// The scene at inflow `v` [m/s], run `way`: channel_paper.toml with its inflow (and initial
 /// velocity) replaced, and for the explicit ways the drag update and time step; for
-/// [`Way::Closed`] channel_closed.toml at that inflow.
+/// [`Way::PaperDt`] the air at rest at t = 0 and the inflow ramped over [`PAPER_DT_RAMP`] (C120);
+/// for [`Way::Closed`] channel_closed.toml at that inflow.
 pub fn scene_for(v: f64, way: Way) -> Result<Scene> {
     if way == Way::Closed {
         return super::table1_closed::scene(v);
@@ -131,16 +136,20 @@ pub fn scene_for(v: f64, way: Way) -> Result<Scene> {
     for (what, n) in [(inflow, 1), (initial, 1), (drag, 1), (safety, 1)] {
         assert_eq!(SCENE.matches(what).count(), n, "channel_paper.toml has {what}");
     }
-    let mut text = SCENE.replace(inflow, &inflow.replace("10.0", &format!("{v:?}")));
-    text = text.replace(initial, &initial.replace("10.0", &format!("{v:?}")));
+    let paper_dt = way == Way::PaperDt;
+    // The paper's Δt starts from rest with the inflow ramped (C120); the other ways with the whole
+    // channel moving at the inflow.
+    let (start, ramp) = if paper_dt { (0.0, format!(", ramp_time = {PAPER_DT_RAMP:?}")) } else { (v, String::new()) };
+    let mut text = SCENE.replace(inflow, &(inflow.replace("10.0", &format!("{v:?}")) + &ramp));
+    text = text.replace(initial, &initial.replace("10.0", &format!("{start:?}")));
     if way != Way::Implicit {
         text = text.replace(drag, "drag_update = \"explicit\"");
     }
-    if way == Way::PaperDt {
-        // At t = 0 the fabric at rest sees w = v_in, and 55 µs is above the explicit drag's limit
-        // from 20 m/s on (C116): run as the paper did, the check off; the run's watch still stops
-        // a drag that goes unstable (exit 3, the table keeps when).
-        text = text.replace(safety, &format!("\ndt = {PAPER_DT:e}\nallow_unstable_dt = true\nsafety = 0.9 "));
+    if paper_dt {
+        // From rest the drag's limit at t = 0 is far above 55 µs, so the scene's check passes; at
+        // 50 m/s the limit falls below it as the flow nears its steady state (C119, C120), and the
+        // run's watch stops the drag that goes unstable (exit 3, the table keeps when).
+        text = text.replace(safety, &format!("\ndt = {PAPER_DT:e}\nsafety = 0.9 "));
     }
     Scene::parse(&text, Path::new("fixtures/scenes/channel_paper.toml"))
 }
