@@ -27,17 +27,23 @@ struct Block {
     m: [f64; 8],
     /// Impulses of the coming step [N s].
     j: [Vector3<f64>; 8],
+    /// Velocity components every node holds (a slip wall's normal one): an impulse leaves them.
+    held: [bool; 3],
+    /// Whether the block tells the coupling about `held` (as the code before C125 never asked).
+    tells: bool,
 }
 
 impl Block {
     fn new(mass: f64, v: Vector3<f64>) -> Self {
-        Block { v: [v; 8], m: [mass; 8], j: [Vector3::zeros(); 8] }
+        Block { v: [v; 8], m: [mass; 8], j: [Vector3::zeros(); 8], held: [false; 3], tells: true }
     }
 
     /// The block's own step (it has no forces of its own): v += J / m, impulses cleared.
     fn step(&mut self, _dt: f64) {
         for i in 0..8 {
-            self.v[i] += self.j[i] / self.m[i];
+            for k in (0..3).filter(|&k| !self.held[k]) {
+                self.v[i][k] += self.j[i][k] / self.m[i];
+            }
             self.j[i] = Vector3::zeros();
         }
     }
@@ -64,6 +70,13 @@ impl Medium for Block {
     /// Kept until the block's own step applies it.
     fn add_impulse(&mut self, node: usize, j: Vector3<f64>) {
         self.j[node] += j;
+    }
+    fn held(&self, _node: usize) -> [bool; 3] {
+        if self.tells {
+            self.held
+        } else {
+            [false; 3]
+        }
     }
 }
 
@@ -275,4 +288,60 @@ proptest! {
             prop_assert!((rebuilt[d] - x[d]).abs() < 1e-12 * (1.0 + l[d]), "axis {d}: {} vs {}", rebuilt[d], x[d]);
         }
     }
+}
+
+/// C125: the implicit drag beside a medium's held velocity components (a slip wall holds the normal
+/// one at its nodes). A lone pair (a 4 m patch whose other nodes lie outside the block), clamped,
+/// tilted 60° about x so that its normal is mostly along the held y, with the linear law: the
+/// fitted θ makes the step exact, w⁺ = e^{−z} wⁿ with z = Δt A e a / m_r, when m_r is the mass the
+/// master point really responds with, here 1/m_r = |P n|² Σ Nᵢ²/mᵢ (P drops y). The solve used to
+/// move the held y as well: it saw the impulse lower w by 1/cos²(60°) = 4× too much, and the
+/// end-of-step w was 0.750 wⁿ instead of e^{−z} wⁿ = 0.129 wⁿ (z = 2.05): the drag far too weak.
+/// One implicit step of a lone clamped pair tilted 60° about x against a block that holds y; the
+/// block told the coupling (`tells`) or not: (w⁺/wⁿ, e^{−z}).
+fn tilted_lone_pair_step(tells: bool) -> (f64, f64) {
+    let mat = Material { young: 0.4309e9, poisson: 0.3, density: 533.77, no_compression: false };
+    let alpha = 60f64.to_radians();
+    let mut mesh = Mesh::rectangle(4.0, 4.0, 2, 2);
+    for p in mesh.nodes.iter_mut() {
+        let y = p.y - 2.0;
+        *p = Vector3::new(p.x - 2.0, y * alpha.cos(), y * alpha.sin() + 0.1);
+    }
+    let mut s = Shell::new(mesh, mat, E, 1, 0.05);
+    for f in s.fixity.iter_mut() {
+        *f = [true; 6];
+    }
+    let linear = PorousLayer::new(Ergun::new(A, 0.0).unwrap(), E).unwrap();
+    let mut b = Block::new(0.01, Vector3::new(0.0, 0.0, 5.0));
+    (b.held, b.tells) = ([false, true, false], tells);
+    let mut c = Coupling::new(linear, DragUpdate::Implicit, Sides::Two, Law::Porous, s.x.len());
+    let centre = 4;
+    let (normals, areas) = porous_fsi::coupling::geometry::normals_and_areas(&s);
+    let (n, area) = (normals[centre], areas[centre]);
+    assert!((n - Vector3::new(0.0, -alpha.sin(), alpha.cos())).norm() < 1e-12, "normal {n}");
+    let (nodes, weights) = b.master(&s.x[centre]).unwrap();
+    let w_of = |b: &Block| -> f64 {
+        let vf: Vector3<f64> = nodes.iter().zip(weights).map(|(&k, wk)| b.v[k] * wk).sum();
+        -vf.dot(&n)
+    };
+    let w0 = w_of(&b);
+    let dt = 1e-3;
+    c.apply(dt, &mut s, &mut b);
+    assert_eq!(c.active.iter().filter(|&&a| a).count(), 1, "a lone pair");
+    b.step(dt);
+    let w1 = w_of(&b);
+    let inv_m: f64 = alpha.cos().powi(2) * weights.iter().map(|w| w * w / 0.01).sum::<f64>();
+    let z = dt * area * E * A * inv_m;
+    println!("tells {tells}: w0 {w0:.6} w1 {w1:.6} w1/w0 {:.6} e^-z {:.6} (z = {z:.4})", w1 / w0, (-z).exp());
+    (w1 / w0, (-z).exp())
+}
+
+#[test]
+fn implicit_drag_is_exact_beside_held_fluid_components() {
+    let (r, exact) = tilted_lone_pair_step(true);
+    // The fitted θ is exact for a linear drag on a lone pair: round-off of the solve's quadratic.
+    assert!((r - exact).abs() < 1e-12, "w1/w0 = {r} against e^-z = {exact}");
+    // Not told (the solve before C125): the impulse is sized for a y it cannot move.
+    let (r_old, _) = tilted_lone_pair_step(false);
+    assert!((r_old - exact).abs() > 0.1, "untold: w1/w0 = {r_old} against e^-z = {exact}");
 }

@@ -24,6 +24,10 @@ impl Medium for Fluid {
         self.add_nodal_impulse(node, [j.x, j.y, j.z]);
     }
 
+    fn held(&self, node: usize) -> [bool; 3] {
+        self.held_components(node)
+    }
+
     /// ω = 2 (c + max|v|) / h of the master element, h its shortest edge along an axis that
     /// carries waves: the acoustic-plus-flow CFL of that element as a frequency (the artificial
     /// viscosity, which only lowers the fluid's own limit, is left out).

@@ -46,6 +46,11 @@ pub trait Medium {
     /// Passes an impulse [N s] to a fluid node in this step: its end-of-step velocity changes by
     /// J / m.
     fn add_impulse(&mut self, node: usize, j: Vector3<f64>);
+    /// The velocity components the medium's own conditions hold at a node (a wall's normal one,
+    /// an inflow's three): an impulse does not change them. None by default.
+    fn held(&self, _node: usize) -> [bool; 3] {
+        [false; 3]
+    }
     /// The highest angular frequency ω [1/s] of the medium's own explicit dynamics at `x` (its
     /// stable step there is 2/ω); 0 for a medium without stiffness.
     fn frequency_at(&self, _x: &Vector3<f64>) -> f64 {
@@ -152,12 +157,29 @@ struct Pair {
     nodes: [usize; 8],
     weights: [f64; 8],
     count: usize,
+    /// The velocity components the medium holds at each of those nodes (C125).
+    held: [[bool; 3]; 8],
     /// Relative velocity v_s − v_f at the start of the step.
     v_rel: Vector3<f64>,
     normal: Vector3<f64>,
     area: f64,
     /// Angular frequency of the medium's own dynamics at the node [1/s].
     omega: f64,
+}
+
+/// P n: `n` with the components a medium holds at a node dropped (C125).
+fn projected(n: &Vector3<f64>, held: &[bool; 3]) -> Vector3<f64> {
+    Vector3::from_fn(|k, _| if held[k] { 0.0 } else { n[k] })
+}
+
+/// |P n| (1 exactly when nothing is held): the part of a unit normal an impulse along it moves a
+/// node by (C125).
+fn free_part(n: &Vector3<f64>, held: &[bool; 3]) -> f64 {
+    if held.iter().any(|&h| h) {
+        projected(n, held).norm()
+    } else {
+        1.0
+    }
 }
 
 /// θ(z) = 1/(1 − e^{−z}) − 1/z: the weight of the end-of-step drag that makes the θ-scheme exact
@@ -221,7 +243,7 @@ impl Coupling {
     pub fn share(&mut self, others: BTreeMap<usize, f64>, shell: &Shell, medium: &dyn Medium) {
         self.shared = others;
         if let Some((pairs, m_r)) = &mut self.located {
-            *m_r = Self::reduced_masses(pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
+            *m_r = Self::reduced_masses(pairs, shell, &shell.mass, medium, Some(&self.shared), false, &self.slot);
         }
     }
 
@@ -230,7 +252,7 @@ impl Coupling {
     /// changes (the model does at the end of each step); without it, each of those locates anew.
     pub fn locate_now(&mut self, shell: &Shell, medium: &dyn Medium) {
         let pairs = self.locate(shell, medium);
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), false, &self.slot);
         self.located = Some((pairs, m_r));
     }
 
@@ -254,10 +276,15 @@ impl Coupling {
                 }
                 let v_f: Vector3<f64> = (0..k).map(|i| medium.velocity(n[i]) * w[i]).sum();
                 let omega = medium.frequency_at(&shell.x[s]);
+                let mut held = [[false; 3]; 8];
+                for i in 0..k {
+                    held[i] = medium.held(n[i]);
+                }
                 Some(Pair {
                     nodes: n,
                     weights: w,
                     count: k,
+                    held,
                     v_rel: shell.v[s] - v_f,
                     normal: normals[s],
                     area: areas[s],
@@ -270,13 +297,17 @@ impl Coupling {
     /// Each located pair's reduced mass, 1/m_r = 1/m_s + Σ_i N_is W_i / m_i, with the fluid nodes'
     /// total weights W_i = Σ_s N_is (closures C15) and `shell_mass[s]` the mass the structure node
     /// responds with; a translation it is held in counts as infinitely heavy. With `others` (the
-    /// explicit limit, C100) W_i also counts the other couplings' weights at node i.
+    /// explicit limit, C100) W_i also counts the other couplings' weights at node i. With `project`
+    /// (the implicit drag's and the wall's solve, C125) a fluid node's held components count as
+    /// infinitely heavy too: 1/m_r = 1/m_s + Σ_i N_is |P_i n_s| W̃_i / m_i, W̃_i = Σ_s N_is |P_i n_s|
+    /// (P_i drops the components the medium holds at node i), the same where nothing is held.
     fn reduced_masses(
         pairs: &[Option<Pair>],
         shell: &Shell,
         shell_mass: &[f64],
         medium: &dyn Medium,
         others: Option<&BTreeMap<usize, f64>>,
+        project: bool,
         slot: &RefCell<Vec<usize>>,
     ) -> Vec<f64> {
         // W_i per distinct fluid node, and each pair's nodes as indices into it: `slot[n]` is fluid
@@ -299,7 +330,7 @@ impl Coupling {
                         total.push(0.0);
                     }
                     *l = slot[n];
-                    total[*l] += p.weights[i];
+                    total[*l] += p.weights[i] * if project { free_part(&p.normal, &p.held[i]) } else { 1.0 };
                 }
                 loc
             })
@@ -319,7 +350,8 @@ impl Coupling {
                     Some(o) => total[locs[s][i]] + o,
                     None => total[locs[s][i]],
                 };
-                let inv_mf: f64 = (0..p.count).map(|i| p.weights[i] * w(i) / medium.mass(p.nodes[i])).sum();
+                let f = |i: usize| if project { free_part(&p.normal, &p.held[i]) } else { 1.0 };
+                let inv_mf: f64 = (0..p.count).map(|i| p.weights[i] * f(i) * w(i) / medium.mass(p.nodes[i])).sum();
                 1.0 / (Self::inverse_shell_mass(shell, s, &p.normal, shell_mass[s]) + inv_mf)
             })
             .collect()
@@ -343,7 +375,8 @@ impl Coupling {
             Some((p, m)) => (p, m),
             None => {
                 let pairs = self.locate(shell, medium);
-                let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), &self.slot);
+                let m_r =
+                    Self::reduced_masses(&pairs, shell, &shell.mass, medium, Some(&self.shared), false, &self.slot);
                 fresh = (pairs, m_r);
                 (&fresh.0, &fresh.1)
             }
@@ -404,8 +437,15 @@ impl Coupling {
         let (v_star, m_eff) = if constrained { shell.predictor(dt) } else { (Vec::new(), shell.mass.clone()) };
         // The implicit and wall solves take their own pairs' masses (later couplings see their
         // impulses, C100); the explicit drag's limit counts the other couplings' too.
-        let m_r =
-            Self::reduced_masses(&pairs, shell, &m_eff, medium, (!constrained).then_some(&self.shared), &self.slot);
+        let m_r = Self::reduced_masses(
+            &pairs,
+            shell,
+            &m_eff,
+            medium,
+            (!constrained).then_some(&self.shared),
+            constrained,
+            &self.slot,
+        );
         let (mut max_w, mut limit) = (0.0_f64, f64::INFINITY);
         let mut impulse = vec![0.0; pairs.len()];
         for (s, p) in pairs.iter().enumerate() {
@@ -457,7 +497,7 @@ impl Coupling {
         for (s, p) in pairs.iter().enumerate() {
             self.active[s] = p.is_some();
         }
-        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, None, &self.slot);
+        let m_r = Self::reduced_masses(&pairs, shell, &shell.mass, medium, None, true, &self.slot);
         let mut impulse = vec![0.0; pairs.len()];
         let v_now = shell.v.clone();
         let mass = shell.mass.clone();
@@ -602,7 +642,8 @@ impl Coupling {
                 let d = new - j[q];
                 if d != 0.0 {
                     for i in 0..p.count {
-                        dv[r.loc[i]] += p.normal * (d * p.weights[i] * node_inv_m[r.loc[i]]);
+                        // The medium holds some components of some nodes: the impulse leaves them (C125).
+                        dv[r.loc[i]] += projected(&p.normal, &p.held[i]) * (d * p.weights[i] * node_inv_m[r.loc[i]]);
                     }
                 }
                 j[q] = new;

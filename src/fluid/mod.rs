@@ -516,6 +516,27 @@ impl Fluid {
     pub fn node_velocity_mid(&self, n: usize) -> [f64; 3] {
         [0, 1, 2].map(|c| 0.5 * (self.v0[c][n] + self.v[c][n]))
     }
+    /// The velocity components the fluid's own conditions hold at node `n` (all three on an inflow
+    /// face, the normal one on a wall face): what [`Fluid::apply_velocity_bcs`] sets again after an
+    /// impulse, so that an impulse does not move them.
+    pub fn held_components(&self, n: usize) -> [bool; 3] {
+        let g = &self.grid;
+        let ijk = g.node_ijk(n);
+        let mut held = [false; 3];
+        for d in 0..3 {
+            if g.periodic[d] {
+                continue;
+            }
+            for (side, on) in [(0, ijk[d] == 0), (1, ijk[d] == g.n[d])] {
+                match &self.bc[2 * d + side] {
+                    BoundarySpec::Inflow(_) if on => held = [true; 3],
+                    BoundarySpec::Wall if on => held[d] = true,
+                    _ => {}
+                }
+            }
+        }
+        held
+    }
     /// Lumped mass of node `n` \[kg\].
     pub fn node_mass(&self, n: usize) -> f64 {
         self.mass[n]
