@@ -269,10 +269,11 @@ fn golden_channel_reduced_follows_the_written_scheme() {
         fluid.forces_and_velocities(dt);
         // 3. the implicit drag (C60) with C15's masses.
         let vstar = shell.predictor(dt);
+        // C125: W̃ᵢ = Σ_s N_is |Pᵢ n_s|, the held components of a node count as infinitely heavy.
         let mut total = std::collections::BTreeMap::new();
         for p in pairs.iter().flatten() {
             for i in 0..8 {
-                *total.entry(p.nodes[i]).or_insert(0.0) += p.w[i];
+                *total.entry(p.nodes[i]).or_insert(0.0) += p.w[i] * free(p.normal, held(&fluid, p.nodes[i]));
             }
         }
         struct Row {
@@ -289,7 +290,11 @@ fn golden_channel_reduced_follows_the_written_scheme() {
             if !active[k] {
                 continue;
             }
-            let inv_mf: f64 = (0..8).map(|i| p.w[i] * total[&p.nodes[i]] / fluid.mass[p.nodes[i]]).sum();
+            let inv_mf: f64 = (0..8)
+                .map(|i| {
+                    p.w[i] * free(p.normal, held(&fluid, p.nodes[i])) * total[&p.nodes[i]] / fluid.mass[p.nodes[i]]
+                })
+                .sum();
             // The damped update's mass m̃ = m (1 + cΔt/2) (spec/coupling.md, C15).
             let m_eff = shell.mass[k] * (1.0 + 0.5 * shell.damping * dt);
             let inv_ms = if shell.held[k][0] { 0.0 } else { p.normal.norm_squared() / m_eff };
@@ -333,7 +338,7 @@ fn golden_channel_reduced_follows_the_written_scheme() {
                 if d != 0.0 {
                     for i in 0..8 {
                         *dv.entry(p.nodes[i]).or_insert_with(V3::zeros) +=
-                            p.normal * (d * p.w[i] / fluid.mass[p.nodes[i]]);
+                            project(p.normal, held(&fluid, p.nodes[i])) * (d * p.w[i] / fluid.mass[p.nodes[i]]);
                     }
                 }
                 j[q] = new;
@@ -467,6 +472,38 @@ fn golden_channel_reduced_follows_the_written_scheme() {
     let cols: Vec<(String, Vec<f64>)> = summary.iter().map(|(c, v)| (c.clone(), vec![*v])).collect();
     let worst_s = compare("fixtures/golden/channel_reduced", "summary", &cols);
     eprintln!("channel_reduced: largest relative difference history {worst_h:.2e}, summary {worst_s:.2e}");
+}
+
+/// The velocity components the fluid's conditions hold at a node (spec/coupling.md, "Held fluid
+/// components", C125): all three on an inflow face, the normal one on a wall face.
+fn held(f: &Fluid3, node: usize) -> [bool; 3] {
+    let (n0, n1) = (f.n[0] + 1, f.n[1] + 1);
+    let ijk = [node % n0, (node / n0) % n1, node / (n0 * n1)];
+    let mut h = [false; 3];
+    for d in 0..3 {
+        for (side, on) in [(0, ijk[d] == 0), (1, ijk[d] == f.n[d])] {
+            match f.bc[2 * d + side] {
+                Bc::Inflow(..) if on => h = [true; 3],
+                Bc::Wall if on => h[d] = true,
+                _ => {}
+            }
+        }
+    }
+    h
+}
+
+/// P n: the normal with a node's held components dropped.
+fn project(n: V3, h: [bool; 3]) -> V3 {
+    V3::new(if h[0] { 0.0 } else { n.x }, if h[1] { 0.0 } else { n.y }, if h[2] { 0.0 } else { n.z })
+}
+
+/// |P n|, 1 exactly where nothing is held (C125).
+fn free(n: V3, h: [bool; 3]) -> f64 {
+    if h.iter().any(|&x| x) {
+        project(n, h).norm()
+    } else {
+        1.0
+    }
 }
 
 fn node_position(f: &Fluid3, node: usize) -> [f64; 3] {
