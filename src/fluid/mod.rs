@@ -517,7 +517,7 @@ impl Fluid {
         [0, 1, 2].map(|c| 0.5 * (self.v0[c][n] + self.v[c][n]))
     }
     /// The velocity components the fluid's own conditions hold at node `n` (all three on an inflow
-    /// face, the normal one on a wall face): what [`Fluid::apply_velocity_bcs`] sets again after an
+    /// face, the normal one on a wall face): what the velocity conditions set again after an
     /// impulse, so that an impulse does not move them.
     pub fn held_components(&self, n: usize) -> [bool; 3] {
         let g = &self.grid;
