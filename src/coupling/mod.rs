@@ -21,7 +21,9 @@
 //! Since Σ Nᵢ = 1 the impulses sum to zero: the coupling exchanges momentum and never makes it.
 //! Masses: the paper interpolates the master mass as Σ Nᵢ mᵢ; the velocity of the master point
 //! responds to an impulse J spread as Nᵢ J with 1/m_f = Σ Nᵢ² / mᵢ, and pairs that share fluid
-//! nodes share their mass (closures C15); the implicit solve iterates over the sharing (C60).
+//! nodes share their mass (closures C15); the implicit solve iterates over the sharing (C60) and
+//! counts the velocity components the medium holds at a node (a wall's normal one) as immovable
+//! (C125).
 
 pub mod fluid;
 pub mod geometry;
