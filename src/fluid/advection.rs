@@ -31,7 +31,9 @@
 
 use super::boundary::ghost_state;
 use super::config::{AdvectionScheme, BoundarySpec};
-use super::{Fluid, IdealGas};
+use super::grid::NodeRows;
+use super::timestep::{face_speeds, largest_speeds, StableAcc};
+use super::{Fluid, IdealGas, StableDt};
 
 /// One node line of a momentum sweep (see `advect_momentum`): inputs `s` (transverse sums of
 /// face mass fluxes, faces 0..=n), `t` (of post-sweep element masses), `vel` (velocities with two
@@ -338,9 +340,11 @@ impl Fluid {
     /// Step 4, Eq 12 (∂φ/∂t + c·∇φ = 0 with c = v, the grid fixed): the whole remap of mass,
     /// internal energy and momentum by directional sweeps in alternating order, donor cell or Van
     /// Leer (`mc_slope`), then wall conditions, the kinetic-energy return of the remap (C30, the
-    /// default), ambient elements and the EOS p = (γ − 1) ρ e.
+    /// default), ambient elements and the EOS p = (γ − 1) ρ e; the last three element by element
+    /// in one pass, which also computes the stable step of the state it leaves ([`Fluid::stable_dt`]).
     pub fn advect(&mut self) {
         let t0 = std::time::Instant::now();
+        self.stable = None;
         let order = if self.steps % 2 == 0 { [0, 1, 2] } else { [2, 1, 0] };
         // (`dke` starts each step with the remainder the cap of C30 held back, usually 0.)
         for s in 0..3 {
@@ -353,11 +357,70 @@ impl Fluid {
         }
         self.apply_velocity_bcs(self.energy_conserving);
         if self.energy_conserving {
-            self.return_kinetic_energy();
+            self.kinetic_energy_shares();
         }
-        self.apply_ambient();
-        self.step_ok = self.update_pressure();
+        let acc = StableAcc::new(self);
+        let (ok, stable) = if acc.uniform { self.finish_state::<true>(acc) } else { self.finish_state::<false>(acc) };
+        (self.step_ok, self.stable) = (ok, Some(stable));
         super::timing::add_since(&mut self.timing.advection, t0);
+    }
+
+    /// The last pass of the advection, element by element in element order, with the nodal v
+    /// (final: the walls have acted) sliding along each x row: the element half of the
+    /// kinetic-energy return (C30, when energy-conserving; the shares of
+    /// [`Fluid::kinetic_energy_shares`] in the force buffer), the ambient reset, the EOS
+    /// p = (γ − 1) ρ e with the check of `check_step` (finite ρ > 0, p > 0 and finite e, returned),
+    /// and the stable step of the state so left, through `acc` (returned). One pass instead of
+    /// four (return, ambient, EOS, and `stable_dt`'s own, which re-read ρ, p and v): the same
+    /// operations on the same values in the same order, so the same state and Δt to the bit.
+    #[inline(never)]
+    fn finish_state<const UNIFORM: bool>(&mut self, mut acc: StableAcc) -> (bool, StableDt) {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let px = &g.plane[0];
+        let gas = self.gas;
+        let ec = self.energy_conserving;
+        let (rho, e, p, v, share) = (&mut self.rho, &mut self.e, &mut self.p, &self.v, &self.force);
+        // The ambient elements in element order (sorted, distinct): the next one to reset.
+        let (ambient, mut next) = (&self.ambient, 0);
+        let mut ok = true;
+        for k in 0..nz {
+            for j in 0..ny {
+                let rows = g.node_rows(j, k);
+                let mut lo = rows.face3(px[0], v);
+                let mut lo_max = face_speeds(&lo);
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    if ec {
+                        let (mut gain, mut frac) = (0.0, 0.0);
+                        for n in rows.nodes(px[i], px[i + 1]) {
+                            gain += share[n][0];
+                            frac += share[n][1];
+                        }
+                        e[el] = e[el] * (1.0 + 0.125 * frac) + 0.125 * gain;
+                    }
+                    if next < ambient.len() && ambient[next].0 == el {
+                        (rho[el], e[el]) = (ambient[next].1, ambient[next].2);
+                        next += 1;
+                    }
+                    let (r, en) = (rho[el], e[el]);
+                    let pe = gas.pressure(r, en);
+                    p[el] = pe;
+                    // `update_pressure`'s check: finite ρ > 0, p > 0 and finite e, here as
+                    // 0 < x < ∞ (false for NaN). A finite e is implied: with ρ > 0, p =
+                    // ((γ − 1) ρ) e is ±∞ or NaN when e is ±∞ or NaN. `&`, not `&&`: no branch
+                    // per element.
+                    ok &= (r > 0.0) & (r < f64::INFINITY) & (pe > 0.0) & (pe < f64::INFINITY);
+                    let hi = rows.face3(px[i + 1], v);
+                    let hi_max = face_speeds(&hi);
+                    let vl = NodeRows::hex3(&lo, &hi);
+                    let vmax = largest_speeds(&lo_max, &hi_max);
+                    (lo, lo_max) = (hi, hi_max);
+                    acc.element::<UNIFORM>(el, r, pe, &vl, &vmax);
+                }
+            }
+        }
+        (ok, acc.result::<UNIFORM>())
     }
 
     /// Mass and energy sweep along `remaining[0]`, `remaining` being the axes not yet swept;
@@ -591,7 +654,11 @@ impl Fluid {
     /// (U_a = Σ_slots ρ_E V e_E / 8), capped at `KE_LOSS_CAP`; what the cap holds back stays in
     /// `dke` for the next step. Hence e_E^new ≥ (1 − KE_LOSS_CAP) e_E > 0, and Σ ρVe + Σ ½mv²
     /// + Σ dke is unchanged to round-off.
-    fn return_kinetic_energy(&mut self) {
+    ///
+    /// This forms each node's shares (gain per unit mass, fraction) in the force buffer; the
+    /// elements take theirs, e_E ← e_E (1 + Σ_a fraction_a / 8) + Σ_a gain_a / 8 over their 8
+    /// nodes, in the advection's last pass (`finish_state`).
+    fn kinetic_energy_shares(&mut self) {
         let g = &self.grid;
         let v8 = 0.125 * g.volume();
         let [nx, ny, nz] = g.n;
@@ -621,20 +688,6 @@ impl Fluid {
                 let take = if u > 0.0 { d.max(-KE_LOSS_CAP * u) } else { 0.0 };
                 (s[0], s[1]) = (0.0, if u > 0.0 { take / u } else { 0.0 });
                 *d -= take;
-            }
-        }
-        for k in 0..nz {
-            for j in 0..ny {
-                let rows = g.node_rows(j, k);
-                for i in 0..nx {
-                    let el = i + nx * (j + ny * k);
-                    let (mut gain, mut frac) = (0.0, 0.0);
-                    for n in rows.nodes(px[i], px[i + 1]) {
-                        gain += share[n][0];
-                        frac += share[n][1];
-                    }
-                    self.e[el] = self.e[el] * (1.0 + 0.125 * frac) + 0.125 * gain;
-                }
             }
         }
     }

@@ -43,6 +43,7 @@ impl Fluid {
     /// over `ramp_time`), then zero normal velocity on walls.
     /// With `track_ke`, the kinetic energy removed by the walls is added to `dke`.
     pub(crate) fn apply_velocity_bcs(&mut self, track_ke: bool) {
+        self.stable = None;
         for face in 0..6 {
             if let BoundarySpec::Inflow(inf) = &self.bc[face] {
                 let g = inf.velocity_at(self.t_bc);
@@ -104,6 +105,7 @@ impl Fluid {
 
     /// Resets the ambient elements to their state.
     pub(crate) fn apply_ambient(&mut self) {
+        self.stable = None;
         for &(el, r, e) in &self.ambient {
             self.rho[el] = r;
             self.e[el] = e;

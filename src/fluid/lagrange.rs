@@ -38,6 +38,7 @@ impl Fluid {
     /// the hourglass force fₐ = −a_h Σ_α Γ_αa h_α (`spec/fluid.md`).
     pub fn lagrange_forces(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         let g = &self.grid;
         let vol = g.volume();
         let v8 = 0.125 * vol;
@@ -144,6 +145,7 @@ impl Fluid {
     /// (vⁿ + v^{n+1})/2 is formed from v⁰ and v where the next phase needs it.)
     pub fn lagrange_velocities(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         for &(n, f) in &self.outflow_force {
             for c in 0..3 {
                 self.force[n][c] += f[c];
@@ -210,6 +212,7 @@ impl Fluid {
     /// which is exactly minus the work of the step's forces, so the phase conserves total energy.
     pub fn lagrange_volumes(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let vol = g.volume();

@@ -137,7 +137,7 @@ pub struct Fluid {
     /// Internal force of the step [N] and lumped mass [kg] being assembled, per node
     /// (fx, fy, fz, m): interleaved because the element loop scatters all four to the same node.
     /// Free once the velocities are updated: the kinetic-energy return of the advection uses
-    /// its first two entries as its per-node scratch (`advection::return_kinetic_energy`; 16 B
+    /// its first two entries as its per-node scratch (`advection::kinetic_energy_shares`; 16 B
     /// per node less, spec/performance.md).
     pub(crate) force: Vec<[f64; 4]>,
     /// External forces added by the caller for the next step [N]; cleared by each step. Empty
@@ -169,6 +169,10 @@ pub struct Fluid {
     /// Set by the last step's EOS pass: every element had finite ρ > 0, p > 0 and finite e
     /// ([`Fluid::check_step`]).
     pub(crate) step_ok: bool,
+    /// The stable step of the state the last step's advection left, computed in its last pass
+    /// ([`Fluid::stable_dt`] returns it); `None` once anything may have changed ρ, p or v since
+    /// (every method that writes them clears it).
+    pub(crate) stable: Option<StableDt>,
 }
 
 impl Fluid {
@@ -230,6 +234,7 @@ impl Fluid {
             steps: 0,
             timing: Default::default(),
             step_ok: false,
+            stable: None,
             grid,
         };
         f.initialise(spec);
@@ -347,6 +352,7 @@ impl Fluid {
     /// Returns whether every element then has finite ρ > 0, p > 0 and finite e (the element
     /// half of `check_state`, folded into the pass that already reads the state).
     pub(crate) fn update_pressure(&mut self) -> bool {
+        self.stable = None;
         let gas = self.gas;
         let mut ok = true;
         for ((p, &r), &e) in self.p.iter_mut().zip(&self.rho).zip(&self.e) {
@@ -439,6 +445,7 @@ impl Fluid {
     /// its velocity changes by J / m with the step's nodal mass (the mass of the velocity update).
     pub fn add_nodal_impulse(&mut self, node: usize, j: [f64; 3]) {
         self.step_ok = false;
+        self.stable = None;
         for c in 0..3 {
             self.v[c][node] += j[c] / self.mass[node];
         }
@@ -550,6 +557,7 @@ impl Fluid {
     /// Nodal masses follow at the next step (or call [`Fluid::set_elements_with`]).
     pub fn set_element_state(&mut self, el: usize, rho: f64, e: f64) {
         self.step_ok = false;
+        self.stable = None;
         self.rho[el] = rho;
         self.e[el] = e;
         self.p[el] = self.gas.pressure(rho, e);
@@ -558,6 +566,7 @@ impl Fluid {
     /// Sets the state of every element from a function of the element centre returning (ρ, e).
     pub fn set_elements_with(&mut self, f: impl Fn([f64; 3]) -> (f64, f64)) {
         self.step_ok = false;
+        self.stable = None;
         for el in 0..self.grid.num_elements() {
             let (r, e) = f(self.grid.element_centre(el));
             self.rho[el] = r;
@@ -571,6 +580,7 @@ impl Fluid {
     /// re-applied).
     pub fn set_velocities_with(&mut self, f: impl Fn([f64; 3]) -> [f64; 3]) {
         self.step_ok = false;
+        self.stable = None;
         for n in 0..self.grid.num_nodes() {
             let v = f(self.grid.node_position(n));
             for (c, vc) in v.iter().enumerate() {
