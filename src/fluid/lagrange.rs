@@ -188,6 +188,20 @@ impl Fluid {
     }
 }
 
+/// v⁰ and v̄ = (v⁰ + v)/2 on node plane `x` of `rows`, sliding along them as in the forces.
+/// Written out, no `array::map`: whether the maps were inlined changed with unrelated code
+/// elsewhere in the crate, and when they were not (main at 982533c: calls and copies per
+/// element) `lagrange_volumes` took 2.5× the time at 96³ (spec/performance.md). A function
+/// forced inline rather than a closure: the closure was left out of line (a call per element,
+/// its 192 B result through memory; callgrind, bench_box 32³).
+#[inline(always)]
+fn faces_v0_mid(rows: &NodeRows, x: usize, v0: &[Vec<f64>; 3], v: &[Vec<f64>; 3]) -> ([[f64; 4]; 3], [[f64; 4]; 3]) {
+    let f0 = rows.face3(x, v0);
+    let f1 = rows.face3(x, v);
+    let fb = [mid4(&f0[0], &f1[0]), mid4(&f0[1], &f1[1]), mid4(&f0[2], &f1[2])];
+    (f0, fb)
+}
+
 /// (a + b)/2 of four values: v̄ on a face from v⁰ and v.
 #[inline(always)]
 fn mid4(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
@@ -222,23 +236,13 @@ impl Fluid {
         let [fxv, fyv, fzv] = &mut self.vol_flux;
         let sa = [0, 1, 2].map(|d| 0.25 * dt * g.face_area(d));
         let need_grad = self.mu > 0.0 || self.c_hg > 0.0;
-        // v⁰ and v̄ = (v⁰ + v)/2 on node plane x of the rows, sliding along them as in the forces.
-        // Written out, no `array::map`: whether the maps were inlined changed with unrelated
-        // code elsewhere in the crate, and when they were not (main at 982533c: calls and
-        // copies per element) this phase took 2.5× the time at 96³ (spec/performance.md).
-        let faces = |rows: &NodeRows, x: usize| {
-            let f0 = rows.face3(x, &self.v0);
-            let f1 = rows.face3(x, &self.v);
-            let fb = [mid4(&f0[0], &f1[0]), mid4(&f0[1], &f1[1]), mid4(&f0[2], &f1[2])];
-            (f0, fb)
-        };
         for k in 0..nz {
             for j in 0..ny {
                 let rows = g.node_rows(j, k);
-                let mut lo = faces(&rows, px[0]);
+                let mut lo = faces_v0_mid(&rows, px[0], &self.v0, &self.v);
                 for i in 0..nx {
                     let el = i + nx * (j + ny * k);
-                    let hi = faces(&rows, px[i + 1]);
+                    let hi = faces_v0_mid(&rows, px[i + 1], &self.v0, &self.v);
                     let vl = NodeRows::hex3(&lo.1, &hi.1);
                     let vl0 = NodeRows::hex3(&lo.0, &hi.0);
                     // The volume Δt A v̄_d swept through each of the element's six faces (the
