@@ -78,10 +78,12 @@ impl LineScratch {
     /// (`n` elements along the line).
     fn remap(&mut self, n: usize, nl: usize, periodic: bool, scheme: AdvectionScheme) {
         let ls = self;
-        // Dual fluxes nf[a] (left of node a, a = 0..=nl) and dual masses.
+        // Dual fluxes nf[a] (left of node a, a = 0..=nl) and dual masses. (Loops over `0..n + 1`
+        // rather than `0..=n` in this file: an inclusive range's iterator keeps a flag of its
+        // own, more instructions per pass of the hot loops, callgrind.)
         if periodic {
             ls.nf[0] = 0.125 * (ls.s[n - 1] + ls.s[0]);
-            for a in 1..=nl {
+            for a in 1..nl + 1 {
                 ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
             }
             ls.mpost[0] = 0.125 * (ls.t[n - 1] + ls.t[0]);
@@ -90,7 +92,7 @@ impl LineScratch {
             }
         } else {
             ls.nf[0] = 0.25 * ls.s[0];
-            for a in 1..=n {
+            for a in 1..n + 1 {
                 ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
             }
             ls.nf[n + 1] = 0.25 * ls.s[n];
@@ -115,7 +117,7 @@ impl LineScratch {
         }
         match scheme {
             AdvectionScheme::Donor => {
-                for a in 0..=nl {
+                for a in 0..nl + 1 {
                     let flow = ls.nf[a];
                     let dn = if flow > 0.0 { a + 1 } else { a + 2 };
                     let mut ke = 0.0;
@@ -144,7 +146,7 @@ impl LineScratch {
                 let [mx, my, mz] = mom;
                 let mom = [&mut mx[..nl + 1], &mut my[..nl + 1], &mut mz[..nl + 1]];
                 let (nf, mpre_g, kef) = (&ls.nf[..nl + 1], &ls.mpre_g[..nl + 4], &mut ls.kef[..nl + 1]);
-                for a in 0..=nl {
+                for a in 0..nl + 1 {
                     let flow = nf[a];
                     let (dn, sgn) = if flow > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
                     let half = sgn * (1.0 - flow.abs() / mpre_g[dn]);
@@ -256,7 +258,7 @@ impl CellLine {
         // Fluxes through faces a = 0..=n (face a between buffer cells a + 1 and a + 2).
         match scheme {
             AdvectionScheme::Donor => {
-                for a in 0..=n {
+                for a in 0..n + 1 {
                     let vf = l.vol[a];
                     let dn = if vf > 0.0 { a + 1 } else { a + 2 };
                     let mf = vf * l.rho[dn];
@@ -275,7 +277,7 @@ impl CellLine {
                     se[b] = mc_slope(e[b] - e[b - 1], e[b + 1] - e[b]);
                 }
                 let (vol, mfl, efl) = (&l.vol[..n + 1], &mut l.mf[..n + 1], &mut l.ef[..n + 1]);
-                for a in 0..=n {
+                for a in 0..n + 1 {
                     let vf = vol[a];
                     let (dn, sgn) = if vf > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
                     let (r, pre) = (rho[dn], pre[dn]);
@@ -483,7 +485,7 @@ impl Fluid {
                     let l = &mut lines[0];
                     gather(&mut l.rho[2..n + 2], &self.rho, e0, sd);
                     gather(&mut l.e[2..n + 2], &self.e, e0, sd);
-                    gather(&mut l.vol[..=n], &flux[d], f0, sd);
+                    gather(&mut l.vol[..n + 1], &flux[d], f0, sd);
                 } else {
                     for a in 0..n {
                         let at = e0 + a * sd;
@@ -493,7 +495,7 @@ impl Fluid {
                             l.e[a + 2] = e;
                         }
                     }
-                    for a in 0..=n {
+                    for a in 0..n + 1 {
                         let at = f0 + a * sd;
                         for (l, &v) in lines.iter_mut().zip(&flux[d][at..at + nb]) {
                             l.vol[a] = v;
@@ -526,7 +528,7 @@ impl Fluid {
                     scatter(&mut self.rho, e0, sd, &l.rho_new[..n]);
                     scatter(&mut self.e, e0, sd, &l.e_new[..n]);
                     scatter(&mut self.post_mass, e0, sd, &l.m_new[..n]);
-                    scatter(&mut self.mass_flux, f0, sd, &l.mf[..=n]);
+                    scatter(&mut self.mass_flux, f0, sd, &l.mf[..n + 1]);
                 } else {
                     for a in 0..n {
                         let at = e0 + a * sd;
@@ -536,7 +538,7 @@ impl Fluid {
                             (*r, *e, *m) = (l.rho_new[a], l.e_new[a], l.m_new[a]);
                         }
                     }
-                    for a in 0..=n {
+                    for a in 0..n + 1 {
                         let at = f0 + a * sd;
                         for (l, f) in lines.iter().zip(&mut self.mass_flux[at..at + nb]) {
                             *f = l.mf[a];
@@ -592,7 +594,7 @@ impl Fluid {
                     }
                 }
                 // Transverse sums of face mass fluxes (s) and post-sweep element masses (t).
-                for a in 0..=n {
+                for a in 0..n + 1 {
                     for (l, base) in lines.iter_mut().zip(&bases) {
                         let mut sum = 0.0;
                         for &(f, _, w) in base {
