@@ -394,6 +394,9 @@ impl Fluid {
                 for i in 0..nx {
                     let el = i + nx * (j + ny * k);
                     if ec {
+                        // (Loaded node by node: sliding the shares along the row as v is, 4
+                        // loads per element instead of 8, measured 3 M instructions more over
+                        // the 32³ bench box, callgrind.)
                         let (mut gain, mut frac) = (0.0, 0.0);
                         for n in rows.nodes(px[i], px[i + 1]) {
                             gain += share[n][0];
@@ -618,14 +621,15 @@ impl Fluid {
                 let n0 = g.node(ijk[0], ijk[1], ijk[2]);
                 // Gather velocities (buffer index a + 2 ↔ node a); node lines of a block are at
                 // n0 + b (d1 is x whenever the block is wider than 1).
-                // (Indexed: the strided gathers and scatters of `advect_cells` measured no gain
-                // here, callgrind.)
+                // The block's nb values at node a are one slice of each array, zipped with the
+                // lines: one index check per slice instead of one per value (the strided
+                // gathers and scatters of `advect_cells` measured no gain here, callgrind).
                 for a in 0..nl {
                     let node = n0 + a * sn;
-                    for (b, l) in lines.iter_mut().enumerate() {
-                        for c in 0..3 {
-                            l.vel[c][a + 2] = self.v[c][node + b];
-                        }
+                    let [vx, vy, vz] = &self.v;
+                    let (vx, vy, vz) = (&vx[node..node + nb], &vy[node..node + nb], &vz[node..node + nb]);
+                    for (((l, &x), &y), &z) in lines.iter_mut().zip(vx).zip(vy).zip(vz) {
+                        (l.vel[0][a + 2], l.vel[1][a + 2], l.vel[2][a + 2]) = (x, y, z);
                     }
                 }
                 for l in lines.iter_mut() {
@@ -633,13 +637,15 @@ impl Fluid {
                 }
                 for a in 0..nl {
                     let node = n0 + a * sn;
-                    for (b, l) in lines.iter().enumerate() {
-                        for c in 0..3 {
-                            self.v[c][node + b] = l.vnew[c][a];
-                        }
-                        self.mass[node + b] = l.mpost[a];
-                        if track {
-                            self.dke[node + b] += l.dk[a];
+                    let [vx, vy, vz] = &mut self.v;
+                    let (vx, vy, vz) = (&mut vx[node..node + nb], &mut vy[node..node + nb], &mut vz[node..node + nb]);
+                    let mass = &mut self.mass[node..node + nb];
+                    for ((((l, x), y), z), m) in lines.iter().zip(vx).zip(vy).zip(vz).zip(mass) {
+                        (*x, *y, *z, *m) = (l.vnew[0][a], l.vnew[1][a], l.vnew[2][a], l.mpost[a]);
+                    }
+                    if track {
+                        for (l, k) in lines.iter().zip(&mut self.dke[node..node + nb]) {
+                            *k += l.dk[a];
                         }
                     }
                 }
