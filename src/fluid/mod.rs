@@ -250,6 +250,9 @@ impl Fluid {
         f.vol_flux = faces.map(|n| vec![0.0; n]);
         f.mass_flux = vec![0.0; max_faces];
         f.post_mass = vec![0.0; ne];
+        // The initial state's stable step, once: the run and the scene's checks ask for it
+        // several times before the first step (7 passes of their own at 96³, spec/performance.md).
+        f.stable = Some(f.stable_dt_now());
         Ok(f)
     }
 
