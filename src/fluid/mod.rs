@@ -16,7 +16,9 @@
 //!    from Eq 9 with the work of the same fluxes (so the Lagrangian phase conserves total energy);
 //! 4. advection (`advection`): directional sweeps x, y, z (odd steps z, y, x) of mass, energy and
 //!    nodal momentum, donor cell or Van Leer (Eq 12); the remap's kinetic-energy loss returned
-//!    to internal energy (default, spec/closures.md C30); ambient elements reset.
+//!    to internal energy (default, spec/closures.md C30); ambient elements reset; the EOS; the
+//!    stable step of the state left, kept for [`Fluid::stable_dt`] (spec/fluid.md, "When the
+//!    stable step is computed").
 
 // Index loops mirror the index notation of the equations (components c, axes d, local nodes a).
 #![allow(clippy::needless_range_loop)]

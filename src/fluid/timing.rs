@@ -13,9 +13,12 @@ pub struct PhaseTimes {
     pub velocities: Duration,
     /// `lagrange_volumes`: face volume fluxes, ρ and e of the Lagrangian phase.
     pub volumes: Duration,
-    /// `advect`: the three sweeps of cells and momentum, the kinetic-energy return, p.
+    /// `advect`: the three sweeps of cells and momentum, the kinetic-energy return, p, and the
+    /// stable step of the state left (computed in its last pass since issue 13's fourth round).
     pub advection: Duration,
-    /// `stable_dt` calls made by the run loop (through the fluid's part).
+    /// `stable_dt` calls made by the run loop (through the fluid's part): after a step, the
+    /// return of the value the advection kept; a pass of its own only when the state changed
+    /// since (a coupling's impulses).
     pub stable_dt: Duration,
     /// `check_state` calls made by the run loop.
     pub check: Duration,
