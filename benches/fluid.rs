@@ -68,7 +68,8 @@ fn bench_fluid(c: &mut Criterion) {
         }
         {
             let f = smooth_box(n, AdvectionScheme::VanLeer);
-            group.bench_function("stable_dt", |b| b.iter(|| black_box(f.stable_dt())));
+            // `stable_dt_now`: `stable_dt` would return the value `Fluid::new` kept.
+            group.bench_function("stable_dt", |b| b.iter(|| black_box(f.stable_dt_now())));
         }
         group.finish();
     }

@@ -73,8 +73,9 @@ impl Fluid {
         }
     }
 
-    /// [`Fluid::stable_dt`] computed from the state, in a pass of its own.
-    pub(crate) fn stable_dt_now(&self) -> StableDt {
+    /// [`Fluid::stable_dt`] computed from the state, in a pass of its own, whether or not a
+    /// value is kept (the benchmark of the stable step's kernel; the tests of the kept value).
+    pub fn stable_dt_now(&self) -> StableDt {
         let acc = StableAcc::new(self);
         if acc.uniform {
             self.stable_dt_pass::<true>(acc)
