@@ -309,6 +309,11 @@ impl CellLine {
 #[inline(always)]
 fn gather(dst: &mut [f64], src: &[f64], start: usize, stride: usize) {
     debug_assert!(start + (dst.len() - 1) * stride < src.len());
+    if stride == 1 {
+        // (The x sweep's lines: a plain copy, without the strided iterator's bookkeeping.)
+        dst.copy_from_slice(&src[start..start + dst.len()]);
+        return;
+    }
     for (d, &s) in dst.iter_mut().zip(src[start..].iter().step_by(stride)) {
         *d = s;
     }
@@ -318,6 +323,10 @@ fn gather(dst: &mut [f64], src: &[f64], start: usize, stride: usize) {
 #[inline(always)]
 fn scatter(dst: &mut [f64], start: usize, stride: usize, src: &[f64]) {
     debug_assert!(start + (src.len() - 1) * stride < dst.len());
+    if stride == 1 {
+        dst[start..start + src.len()].copy_from_slice(src);
+        return;
+    }
     for (d, &s) in dst[start..].iter_mut().step_by(stride).zip(src) {
         *d = s;
     }
@@ -597,22 +606,40 @@ impl Fluid {
                     }
                 }
                 // Transverse sums of face mass fluxes (s) and post-sweep element masses (t).
-                for a in 0..n + 1 {
-                    for (l, base) in lines.iter_mut().zip(&bases) {
-                        let mut sum = 0.0;
-                        for &(f, _, w) in base {
-                            sum += w * self.mass_flux[f + a * sd];
-                        }
-                        l.s[a] = sum;
+                if nb == 1 && sd == 1 {
+                    // One line along x: its four element lines are contiguous, so each sum is
+                    // formed from four slices (no index check per value), in the same order.
+                    let [(f0, e0, w0), (f1, e1, w1), (f2, e2, w2), (f3, e3, w3)] = bases[0];
+                    let l = &mut lines[0];
+                    let mf = &self.mass_flux;
+                    let (m0, m1, m2, m3) =
+                        (&mf[f0..f0 + n + 1], &mf[f1..f1 + n + 1], &mf[f2..f2 + n + 1], &mf[f3..f3 + n + 1]);
+                    for ((((s, &x0), &x1), &x2), &x3) in l.s[..n + 1].iter_mut().zip(m0).zip(m1).zip(m2).zip(m3) {
+                        *s = 0.0 + w0 * x0 + w1 * x1 + w2 * x2 + w3 * x3;
                     }
-                }
-                for a in 0..n {
-                    for (l, base) in lines.iter_mut().zip(&bases) {
-                        let mut sum = 0.0;
-                        for &(_, e, w) in base {
-                            sum += w * self.post_mass[e + a * sd];
+                    let pm = &self.post_mass;
+                    let (p0, p1, p2, p3) = (&pm[e0..e0 + n], &pm[e1..e1 + n], &pm[e2..e2 + n], &pm[e3..e3 + n]);
+                    for ((((t, &x0), &x1), &x2), &x3) in l.t[..n].iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
+                        *t = 0.0 + w0 * x0 + w1 * x1 + w2 * x2 + w3 * x3;
+                    }
+                } else {
+                    for a in 0..n + 1 {
+                        for (l, base) in lines.iter_mut().zip(&bases) {
+                            let mut sum = 0.0;
+                            for &(f, _, w) in base {
+                                sum += w * self.mass_flux[f + a * sd];
+                            }
+                            l.s[a] = sum;
                         }
-                        l.t[a] = sum;
+                    }
+                    for a in 0..n {
+                        for (l, base) in lines.iter_mut().zip(&bases) {
+                            let mut sum = 0.0;
+                            for &(_, e, w) in base {
+                                sum += w * self.post_mass[e + a * sd];
+                            }
+                            l.t[a] = sum;
+                        }
                     }
                 }
                 let mut ijk = [0; 3];
