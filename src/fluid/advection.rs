@@ -514,22 +514,52 @@ impl Fluid {
                         }
                     }
                 }
-                for a in 0..n {
-                    for (b, l) in lines.iter_mut().enumerate() {
-                        let mut pre = vol;
-                        let mut net_d = 0.0;
-                        for ax in 0..3 {
-                            if has[ax] {
-                                let lo = lo0[ax] + a * line_stride[ax] + b;
-                                let net = flux[ax][lo + high[ax]] - flux[ax][lo];
-                                pre += net;
+                // pre = V + the net outflow of each remaining axis, added x, y, z in turn; post =
+                // pre − that of this axis (kept in `post` meanwhile). Per axis, the faces of the
+                // x line's elements, or of the block's lines at one a, are contiguous: slices,
+                // no index check per value (callgrind, spec/performance.md).
+                if nb == 1 && line_stride == [1, 1, 1] {
+                    let l = &mut lines[0];
+                    l.pre[2..n + 2].fill(vol);
+                    for ax in 0..3 {
+                        if has[ax] {
+                            let (lo, hi) = (lo0[ax], lo0[ax] + high[ax]);
+                            let (fl, fh) = (&flux[ax][lo..lo + n], &flux[ax][hi..hi + n]);
+                            let (pre, post) = (&mut l.pre[2..n + 2], &mut l.post[..n]);
+                            for (((p, q), &x0), &x1) in pre.iter_mut().zip(post.iter_mut()).zip(fl).zip(fh) {
+                                let net = x1 - x0;
+                                *p += net;
                                 if ax == d {
-                                    net_d = net;
+                                    *q = net;
                                 }
                             }
                         }
-                        l.pre[a + 2] = pre;
-                        l.post[a] = pre - net_d;
+                    }
+                    for (q, &p) in l.post[..n].iter_mut().zip(&l.pre[2..n + 2]) {
+                        *q = p - *q;
+                    }
+                } else {
+                    for a in 0..n {
+                        for l in lines.iter_mut() {
+                            l.pre[a + 2] = vol;
+                        }
+                        for ax in 0..3 {
+                            if has[ax] {
+                                let lo = lo0[ax] + a * line_stride[ax];
+                                let hi = lo + high[ax];
+                                let (fl, fh) = (&flux[ax][lo..lo + nb], &flux[ax][hi..hi + nb]);
+                                for ((l, &x0), &x1) in lines.iter_mut().zip(fl).zip(fh) {
+                                    let net = x1 - x0;
+                                    l.pre[a + 2] += net;
+                                    if ax == d {
+                                        l.post[a] = net;
+                                    }
+                                }
+                            }
+                        }
+                        for l in lines.iter_mut() {
+                            l.post[a] = l.pre[a + 2] - l.post[a];
+                        }
                     }
                 }
                 for l in lines.iter_mut() {
