@@ -681,28 +681,49 @@ impl Fluid {
                 // The block's nb values at node a are one slice of each array, zipped with the
                 // lines: one index check per slice instead of one per value (the strided
                 // gathers and scatters of `advect_cells` measured no gain here, callgrind).
-                for a in 0..nl {
-                    let node = n0 + a * sn;
-                    let [vx, vy, vz] = &self.v;
-                    let (vx, vy, vz) = (&vx[node..node + nb], &vy[node..node + nb], &vz[node..node + nb]);
-                    for (((l, &x), &y), &z) in lines.iter_mut().zip(vx).zip(vy).zip(vz) {
-                        (l.vel[0][a + 2], l.vel[1][a + 2], l.vel[2][a + 2]) = (x, y, z);
+                if nb == 1 && sn == 1 {
+                    // A line along x: its nodes are contiguous, each component one copy.
+                    for c in 0..3 {
+                        lines[0].vel[c][2..nl + 2].copy_from_slice(&self.v[c][n0..n0 + nl]);
+                    }
+                } else {
+                    for a in 0..nl {
+                        let node = n0 + a * sn;
+                        let [vx, vy, vz] = &self.v;
+                        let (vx, vy, vz) = (&vx[node..node + nb], &vy[node..node + nb], &vz[node..node + nb]);
+                        for (((l, &x), &y), &z) in lines.iter_mut().zip(vx).zip(vy).zip(vz) {
+                            (l.vel[0][a + 2], l.vel[1][a + 2], l.vel[2][a + 2]) = (x, y, z);
+                        }
                     }
                 }
                 for l in lines.iter_mut() {
                     l.remap(n, nl, periodic, scheme);
                 }
-                for a in 0..nl {
-                    let node = n0 + a * sn;
-                    let [vx, vy, vz] = &mut self.v;
-                    let (vx, vy, vz) = (&mut vx[node..node + nb], &mut vy[node..node + nb], &mut vz[node..node + nb]);
-                    let mass = &mut self.mass[node..node + nb];
-                    for ((((l, x), y), z), m) in lines.iter().zip(vx).zip(vy).zip(vz).zip(mass) {
-                        (*x, *y, *z, *m) = (l.vnew[0][a], l.vnew[1][a], l.vnew[2][a], l.mpost[a]);
+                if nb == 1 && sn == 1 {
+                    let l = &lines[0];
+                    for c in 0..3 {
+                        self.v[c][n0..n0 + nl].copy_from_slice(&l.vnew[c][..nl]);
                     }
+                    self.mass[n0..n0 + nl].copy_from_slice(&l.mpost[..nl]);
                     if track {
-                        for (l, k) in lines.iter().zip(&mut self.dke[node..node + nb]) {
-                            *k += l.dk[a];
+                        for (k, &x) in self.dke[n0..n0 + nl].iter_mut().zip(&l.dk[..nl]) {
+                            *k += x;
+                        }
+                    }
+                } else {
+                    for a in 0..nl {
+                        let node = n0 + a * sn;
+                        let [vx, vy, vz] = &mut self.v;
+                        let (vx, vy, vz) =
+                            (&mut vx[node..node + nb], &mut vy[node..node + nb], &mut vz[node..node + nb]);
+                        let mass = &mut self.mass[node..node + nb];
+                        for ((((l, x), y), z), m) in lines.iter().zip(vx).zip(vy).zip(vz).zip(mass) {
+                            (*x, *y, *z, *m) = (l.vnew[0][a], l.vnew[1][a], l.vnew[2][a], l.mpost[a]);
+                        }
+                        if track {
+                            for (l, k) in lines.iter().zip(&mut self.dke[node..node + nb]) {
+                                *k += l.dk[a];
+                            }
                         }
                     }
                 }
