@@ -31,7 +31,9 @@
 
 use super::boundary::ghost_state;
 use super::config::{AdvectionScheme, BoundarySpec};
-use super::{Fluid, IdealGas};
+use super::grid::NodeRows;
+use super::timestep::{face_speeds, largest_speeds, StableAcc};
+use super::{Fluid, IdealGas, StableDt};
 
 /// One node line of a momentum sweep (see `advect_momentum`): inputs `s` (transverse sums of
 /// face mass fluxes, faces 0..=n), `t` (of post-sweep element masses), `vel` (velocities with two
@@ -76,10 +78,12 @@ impl LineScratch {
     /// (`n` elements along the line).
     fn remap(&mut self, n: usize, nl: usize, periodic: bool, scheme: AdvectionScheme) {
         let ls = self;
-        // Dual fluxes nf[a] (left of node a, a = 0..=nl) and dual masses.
+        // Dual fluxes nf[a] (left of node a, a = 0..=nl) and dual masses. (Loops over `0..n + 1`
+        // rather than `0..=n` in this file: an inclusive range's iterator keeps a flag of its
+        // own, more instructions per pass of the hot loops, callgrind.)
         if periodic {
             ls.nf[0] = 0.125 * (ls.s[n - 1] + ls.s[0]);
-            for a in 1..=nl {
+            for a in 1..nl + 1 {
                 ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
             }
             ls.mpost[0] = 0.125 * (ls.t[n - 1] + ls.t[0]);
@@ -88,7 +92,7 @@ impl LineScratch {
             }
         } else {
             ls.nf[0] = 0.25 * ls.s[0];
-            for a in 1..=n {
+            for a in 1..n + 1 {
                 ls.nf[a] = 0.125 * (ls.s[a - 1] + ls.s[a]);
             }
             ls.nf[n + 1] = 0.25 * ls.s[n];
@@ -113,7 +117,7 @@ impl LineScratch {
         }
         match scheme {
             AdvectionScheme::Donor => {
-                for a in 0..=nl {
+                for a in 0..nl + 1 {
                     let flow = ls.nf[a];
                     let dn = if flow > 0.0 { a + 1 } else { a + 2 };
                     let mut ke = 0.0;
@@ -142,7 +146,7 @@ impl LineScratch {
                 let [mx, my, mz] = mom;
                 let mom = [&mut mx[..nl + 1], &mut my[..nl + 1], &mut mz[..nl + 1]];
                 let (nf, mpre_g, kef) = (&ls.nf[..nl + 1], &ls.mpre_g[..nl + 4], &mut ls.kef[..nl + 1]);
-                for a in 0..=nl {
+                for a in 0..nl + 1 {
                     let flow = nf[a];
                     let (dn, sgn) = if flow > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
                     let half = sgn * (1.0 - flow.abs() / mpre_g[dn]);
@@ -254,7 +258,7 @@ impl CellLine {
         // Fluxes through faces a = 0..=n (face a between buffer cells a + 1 and a + 2).
         match scheme {
             AdvectionScheme::Donor => {
-                for a in 0..=n {
+                for a in 0..n + 1 {
                     let vf = l.vol[a];
                     let dn = if vf > 0.0 { a + 1 } else { a + 2 };
                     let mf = vf * l.rho[dn];
@@ -273,7 +277,7 @@ impl CellLine {
                     se[b] = mc_slope(e[b] - e[b - 1], e[b + 1] - e[b]);
                 }
                 let (vol, mfl, efl) = (&l.vol[..n + 1], &mut l.mf[..n + 1], &mut l.ef[..n + 1]);
-                for a in 0..=n {
+                for a in 0..n + 1 {
                     let vf = vol[a];
                     let (dn, sgn) = if vf > 0.0 { (a + 1, 0.5) } else { (a + 2, -0.5) };
                     let (r, pre) = (rho[dn], pre[dn]);
@@ -305,6 +309,11 @@ impl CellLine {
 #[inline(always)]
 fn gather(dst: &mut [f64], src: &[f64], start: usize, stride: usize) {
     debug_assert!(start + (dst.len() - 1) * stride < src.len());
+    if stride == 1 {
+        // (The x sweep's lines: a plain copy, without the strided iterator's bookkeeping.)
+        dst.copy_from_slice(&src[start..start + dst.len()]);
+        return;
+    }
     for (d, &s) in dst.iter_mut().zip(src[start..].iter().step_by(stride)) {
         *d = s;
     }
@@ -314,6 +323,10 @@ fn gather(dst: &mut [f64], src: &[f64], start: usize, stride: usize) {
 #[inline(always)]
 fn scatter(dst: &mut [f64], start: usize, stride: usize, src: &[f64]) {
     debug_assert!(start + (src.len() - 1) * stride < dst.len());
+    if stride == 1 {
+        dst[start..start + src.len()].copy_from_slice(src);
+        return;
+    }
     for (d, &s) in dst[start..].iter_mut().step_by(stride).zip(src) {
         *d = s;
     }
@@ -338,9 +351,11 @@ impl Fluid {
     /// Step 4, Eq 12 (∂φ/∂t + c·∇φ = 0 with c = v, the grid fixed): the whole remap of mass,
     /// internal energy and momentum by directional sweeps in alternating order, donor cell or Van
     /// Leer (`mc_slope`), then wall conditions, the kinetic-energy return of the remap (C30, the
-    /// default), ambient elements and the EOS p = (γ − 1) ρ e.
+    /// default), ambient elements and the EOS p = (γ − 1) ρ e; the last three element by element
+    /// in one pass, which also computes the stable step of the state it leaves ([`Fluid::stable_dt`]).
     pub fn advect(&mut self) {
         let t0 = std::time::Instant::now();
+        self.stable = None;
         let order = if self.steps % 2 == 0 { [0, 1, 2] } else { [2, 1, 0] };
         // (`dke` starts each step with the remainder the cap of C30 held back, usually 0.)
         for s in 0..3 {
@@ -353,11 +368,73 @@ impl Fluid {
         }
         self.apply_velocity_bcs(self.energy_conserving);
         if self.energy_conserving {
-            self.return_kinetic_energy();
+            self.kinetic_energy_shares();
         }
-        self.apply_ambient();
-        self.step_ok = self.update_pressure();
+        let acc = StableAcc::new(self);
+        let (ok, stable) = if acc.uniform { self.finish_state::<true>(acc) } else { self.finish_state::<false>(acc) };
+        (self.step_ok, self.stable) = (ok, Some(stable));
         super::timing::add_since(&mut self.timing.advection, t0);
+    }
+
+    /// The last pass of the advection, element by element in element order, with the nodal v
+    /// (final: the walls have acted) sliding along each x row: the element half of the
+    /// kinetic-energy return (C30, when energy-conserving; the shares of
+    /// [`Fluid::kinetic_energy_shares`] in the force buffer), the ambient reset, the EOS
+    /// p = (γ − 1) ρ e with the check of `check_step` (finite ρ > 0, p > 0 and finite e, returned),
+    /// and the stable step of the state so left, through `acc` (returned). One pass instead of
+    /// four (return, ambient, EOS, and `stable_dt`'s own, which re-read ρ, p and v): the same
+    /// operations on the same values in the same order, so the same state and Δt to the bit.
+    #[inline(never)]
+    fn finish_state<const UNIFORM: bool>(&mut self, mut acc: StableAcc) -> (bool, StableDt) {
+        let g = &self.grid;
+        let [nx, ny, nz] = g.n;
+        let px = &g.plane[0];
+        let gas = self.gas;
+        let ec = self.energy_conserving;
+        let (rho, e, p, v, share) = (&mut self.rho, &mut self.e, &mut self.p, &self.v, &self.force);
+        // The ambient elements in element order (sorted, distinct): the next one to reset.
+        let (ambient, mut next) = (&self.ambient, 0);
+        let mut ok = true;
+        for k in 0..nz {
+            for j in 0..ny {
+                let rows = g.node_rows(j, k);
+                let mut lo = rows.face3(px[0], v);
+                let mut lo_max = face_speeds(&lo);
+                for i in 0..nx {
+                    let el = i + nx * (j + ny * k);
+                    if ec {
+                        // (Loaded node by node: sliding the shares along the row as v is, 4
+                        // loads per element instead of 8, measured 3 M instructions more over
+                        // the 32³ bench box, callgrind.)
+                        let (mut gain, mut frac) = (0.0, 0.0);
+                        for n in rows.nodes(px[i], px[i + 1]) {
+                            gain += share[n][0];
+                            frac += share[n][1];
+                        }
+                        e[el] = e[el] * (1.0 + 0.125 * frac) + 0.125 * gain;
+                    }
+                    if next < ambient.len() && ambient[next].0 == el {
+                        (rho[el], e[el]) = (ambient[next].1, ambient[next].2);
+                        next += 1;
+                    }
+                    let (r, en) = (rho[el], e[el]);
+                    let pe = gas.pressure(r, en);
+                    p[el] = pe;
+                    // `update_pressure`'s check: finite ρ > 0, p > 0 and finite e, here as
+                    // 0 < x < ∞ (false for NaN). A finite e is implied: with ρ > 0, p =
+                    // ((γ − 1) ρ) e is ±∞ or NaN when e is ±∞ or NaN. `&`, not `&&`: no branch
+                    // per element.
+                    ok &= (r > 0.0) & (r < f64::INFINITY) & (pe > 0.0) & (pe < f64::INFINITY);
+                    let hi = rows.face3(px[i + 1], v);
+                    let hi_max = face_speeds(&hi);
+                    let vl = NodeRows::hex3(&lo, &hi);
+                    let vmax = largest_speeds(&lo_max, &hi_max);
+                    (lo, lo_max) = (hi, hi_max);
+                    acc.element::<UNIFORM>(el, r, pe, &vl, &vmax);
+                }
+            }
+        }
+        (ok, acc.result::<UNIFORM>())
     }
 
     /// Mass and energy sweep along `remaining[0]`, `remaining` being the axes not yet swept;
@@ -420,7 +497,7 @@ impl Fluid {
                     let l = &mut lines[0];
                     gather(&mut l.rho[2..n + 2], &self.rho, e0, sd);
                     gather(&mut l.e[2..n + 2], &self.e, e0, sd);
-                    gather(&mut l.vol[..=n], &flux[d], f0, sd);
+                    gather(&mut l.vol[..n + 1], &flux[d], f0, sd);
                 } else {
                     for a in 0..n {
                         let at = e0 + a * sd;
@@ -430,29 +507,59 @@ impl Fluid {
                             l.e[a + 2] = e;
                         }
                     }
-                    for a in 0..=n {
+                    for a in 0..n + 1 {
                         let at = f0 + a * sd;
                         for (l, &v) in lines.iter_mut().zip(&flux[d][at..at + nb]) {
                             l.vol[a] = v;
                         }
                     }
                 }
-                for a in 0..n {
-                    for (b, l) in lines.iter_mut().enumerate() {
-                        let mut pre = vol;
-                        let mut net_d = 0.0;
-                        for ax in 0..3 {
-                            if has[ax] {
-                                let lo = lo0[ax] + a * line_stride[ax] + b;
-                                let net = flux[ax][lo + high[ax]] - flux[ax][lo];
-                                pre += net;
+                // pre = V + the net outflow of each remaining axis, added x, y, z in turn; post =
+                // pre − that of this axis (kept in `post` meanwhile). Per axis, the faces of the
+                // x line's elements, or of the block's lines at one a, are contiguous: slices,
+                // no index check per value (callgrind, spec/performance.md).
+                if nb == 1 && line_stride == [1, 1, 1] {
+                    let l = &mut lines[0];
+                    l.pre[2..n + 2].fill(vol);
+                    for ax in 0..3 {
+                        if has[ax] {
+                            let (lo, hi) = (lo0[ax], lo0[ax] + high[ax]);
+                            let (fl, fh) = (&flux[ax][lo..lo + n], &flux[ax][hi..hi + n]);
+                            let (pre, post) = (&mut l.pre[2..n + 2], &mut l.post[..n]);
+                            for (((p, q), &x0), &x1) in pre.iter_mut().zip(post.iter_mut()).zip(fl).zip(fh) {
+                                let net = x1 - x0;
+                                *p += net;
                                 if ax == d {
-                                    net_d = net;
+                                    *q = net;
                                 }
                             }
                         }
-                        l.pre[a + 2] = pre;
-                        l.post[a] = pre - net_d;
+                    }
+                    for (q, &p) in l.post[..n].iter_mut().zip(&l.pre[2..n + 2]) {
+                        *q = p - *q;
+                    }
+                } else {
+                    for a in 0..n {
+                        for l in lines.iter_mut() {
+                            l.pre[a + 2] = vol;
+                        }
+                        for ax in 0..3 {
+                            if has[ax] {
+                                let lo = lo0[ax] + a * line_stride[ax];
+                                let hi = lo + high[ax];
+                                let (fl, fh) = (&flux[ax][lo..lo + nb], &flux[ax][hi..hi + nb]);
+                                for ((l, &x0), &x1) in lines.iter_mut().zip(fl).zip(fh) {
+                                    let net = x1 - x0;
+                                    l.pre[a + 2] += net;
+                                    if ax == d {
+                                        l.post[a] = net;
+                                    }
+                                }
+                            }
+                        }
+                        for l in lines.iter_mut() {
+                            l.post[a] = l.pre[a + 2] - l.post[a];
+                        }
                     }
                 }
                 for l in lines.iter_mut() {
@@ -463,7 +570,7 @@ impl Fluid {
                     scatter(&mut self.rho, e0, sd, &l.rho_new[..n]);
                     scatter(&mut self.e, e0, sd, &l.e_new[..n]);
                     scatter(&mut self.post_mass, e0, sd, &l.m_new[..n]);
-                    scatter(&mut self.mass_flux, f0, sd, &l.mf[..=n]);
+                    scatter(&mut self.mass_flux, f0, sd, &l.mf[..n + 1]);
                 } else {
                     for a in 0..n {
                         let at = e0 + a * sd;
@@ -473,7 +580,7 @@ impl Fluid {
                             (*r, *e, *m) = (l.rho_new[a], l.e_new[a], l.m_new[a]);
                         }
                     }
-                    for a in 0..=n {
+                    for a in 0..n + 1 {
                         let at = f0 + a * sd;
                         for (l, f) in lines.iter().zip(&mut self.mass_flux[at..at + nb]) {
                             *f = l.mf[a];
@@ -529,22 +636,40 @@ impl Fluid {
                     }
                 }
                 // Transverse sums of face mass fluxes (s) and post-sweep element masses (t).
-                for a in 0..=n {
-                    for (l, base) in lines.iter_mut().zip(&bases) {
-                        let mut sum = 0.0;
-                        for &(f, _, w) in base {
-                            sum += w * self.mass_flux[f + a * sd];
-                        }
-                        l.s[a] = sum;
+                if nb == 1 && sd == 1 {
+                    // One line along x: its four element lines are contiguous, so each sum is
+                    // formed from four slices (no index check per value), in the same order.
+                    let [(f0, e0, w0), (f1, e1, w1), (f2, e2, w2), (f3, e3, w3)] = bases[0];
+                    let l = &mut lines[0];
+                    let mf = &self.mass_flux;
+                    let (m0, m1, m2, m3) =
+                        (&mf[f0..f0 + n + 1], &mf[f1..f1 + n + 1], &mf[f2..f2 + n + 1], &mf[f3..f3 + n + 1]);
+                    for ((((s, &x0), &x1), &x2), &x3) in l.s[..n + 1].iter_mut().zip(m0).zip(m1).zip(m2).zip(m3) {
+                        *s = 0.0 + w0 * x0 + w1 * x1 + w2 * x2 + w3 * x3;
                     }
-                }
-                for a in 0..n {
-                    for (l, base) in lines.iter_mut().zip(&bases) {
-                        let mut sum = 0.0;
-                        for &(_, e, w) in base {
-                            sum += w * self.post_mass[e + a * sd];
+                    let pm = &self.post_mass;
+                    let (p0, p1, p2, p3) = (&pm[e0..e0 + n], &pm[e1..e1 + n], &pm[e2..e2 + n], &pm[e3..e3 + n]);
+                    for ((((t, &x0), &x1), &x2), &x3) in l.t[..n].iter_mut().zip(p0).zip(p1).zip(p2).zip(p3) {
+                        *t = 0.0 + w0 * x0 + w1 * x1 + w2 * x2 + w3 * x3;
+                    }
+                } else {
+                    for a in 0..n + 1 {
+                        for (l, base) in lines.iter_mut().zip(&bases) {
+                            let mut sum = 0.0;
+                            for &(f, _, w) in base {
+                                sum += w * self.mass_flux[f + a * sd];
+                            }
+                            l.s[a] = sum;
                         }
-                        l.t[a] = sum;
+                    }
+                    for a in 0..n {
+                        for (l, base) in lines.iter_mut().zip(&bases) {
+                            let mut sum = 0.0;
+                            for &(_, e, w) in base {
+                                sum += w * self.post_mass[e + a * sd];
+                            }
+                            l.t[a] = sum;
+                        }
                     }
                 }
                 let mut ijk = [0; 3];
@@ -553,28 +678,52 @@ impl Fluid {
                 let n0 = g.node(ijk[0], ijk[1], ijk[2]);
                 // Gather velocities (buffer index a + 2 ↔ node a); node lines of a block are at
                 // n0 + b (d1 is x whenever the block is wider than 1).
-                // (Indexed: the strided gathers and scatters of `advect_cells` measured no gain
-                // here, callgrind.)
-                for a in 0..nl {
-                    let node = n0 + a * sn;
-                    for (b, l) in lines.iter_mut().enumerate() {
-                        for c in 0..3 {
-                            l.vel[c][a + 2] = self.v[c][node + b];
+                // The block's nb values at node a are one slice of each array, zipped with the
+                // lines: one index check per slice instead of one per value (the strided
+                // gathers and scatters of `advect_cells` measured no gain here, callgrind).
+                if nb == 1 && sn == 1 {
+                    // A line along x: its nodes are contiguous, each component one copy.
+                    for c in 0..3 {
+                        lines[0].vel[c][2..nl + 2].copy_from_slice(&self.v[c][n0..n0 + nl]);
+                    }
+                } else {
+                    for a in 0..nl {
+                        let node = n0 + a * sn;
+                        let [vx, vy, vz] = &self.v;
+                        let (vx, vy, vz) = (&vx[node..node + nb], &vy[node..node + nb], &vz[node..node + nb]);
+                        for (((l, &x), &y), &z) in lines.iter_mut().zip(vx).zip(vy).zip(vz) {
+                            (l.vel[0][a + 2], l.vel[1][a + 2], l.vel[2][a + 2]) = (x, y, z);
                         }
                     }
                 }
                 for l in lines.iter_mut() {
                     l.remap(n, nl, periodic, scheme);
                 }
-                for a in 0..nl {
-                    let node = n0 + a * sn;
-                    for (b, l) in lines.iter().enumerate() {
-                        for c in 0..3 {
-                            self.v[c][node + b] = l.vnew[c][a];
+                if nb == 1 && sn == 1 {
+                    let l = &lines[0];
+                    for c in 0..3 {
+                        self.v[c][n0..n0 + nl].copy_from_slice(&l.vnew[c][..nl]);
+                    }
+                    self.mass[n0..n0 + nl].copy_from_slice(&l.mpost[..nl]);
+                    if track {
+                        for (k, &x) in self.dke[n0..n0 + nl].iter_mut().zip(&l.dk[..nl]) {
+                            *k += x;
                         }
-                        self.mass[node + b] = l.mpost[a];
+                    }
+                } else {
+                    for a in 0..nl {
+                        let node = n0 + a * sn;
+                        let [vx, vy, vz] = &mut self.v;
+                        let (vx, vy, vz) =
+                            (&mut vx[node..node + nb], &mut vy[node..node + nb], &mut vz[node..node + nb]);
+                        let mass = &mut self.mass[node..node + nb];
+                        for ((((l, x), y), z), m) in lines.iter().zip(vx).zip(vy).zip(vz).zip(mass) {
+                            (*x, *y, *z, *m) = (l.vnew[0][a], l.vnew[1][a], l.vnew[2][a], l.mpost[a]);
+                        }
                         if track {
-                            self.dke[node + b] += l.dk[a];
+                            for (l, k) in lines.iter().zip(&mut self.dke[node..node + nb]) {
+                                *k += l.dk[a];
+                            }
                         }
                     }
                 }
@@ -591,7 +740,11 @@ impl Fluid {
     /// (U_a = Σ_slots ρ_E V e_E / 8), capped at `KE_LOSS_CAP`; what the cap holds back stays in
     /// `dke` for the next step. Hence e_E^new ≥ (1 − KE_LOSS_CAP) e_E > 0, and Σ ρVe + Σ ½mv²
     /// + Σ dke is unchanged to round-off.
-    fn return_kinetic_energy(&mut self) {
+    ///
+    /// This forms each node's shares (gain per unit mass, fraction) in the force buffer; the
+    /// elements take theirs, e_E ← e_E (1 + Σ_a fraction_a / 8) + Σ_a gain_a / 8 over their 8
+    /// nodes, in the advection's last pass (`finish_state`).
+    fn kinetic_energy_shares(&mut self) {
         let g = &self.grid;
         let v8 = 0.125 * g.volume();
         let [nx, ny, nz] = g.n;
@@ -621,20 +774,6 @@ impl Fluid {
                 let take = if u > 0.0 { d.max(-KE_LOSS_CAP * u) } else { 0.0 };
                 (s[0], s[1]) = (0.0, if u > 0.0 { take / u } else { 0.0 });
                 *d -= take;
-            }
-        }
-        for k in 0..nz {
-            for j in 0..ny {
-                let rows = g.node_rows(j, k);
-                for i in 0..nx {
-                    let el = i + nx * (j + ny * k);
-                    let (mut gain, mut frac) = (0.0, 0.0);
-                    for n in rows.nodes(px[i], px[i + 1]) {
-                        gain += share[n][0];
-                        frac += share[n][1];
-                    }
-                    self.e[el] = self.e[el] * (1.0 + 0.125 * frac) + 0.125 * gain;
-                }
             }
         }
     }

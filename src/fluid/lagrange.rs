@@ -38,6 +38,7 @@ impl Fluid {
     /// the hourglass force fₐ = −a_h Σ_α Γ_αa h_α (`spec/fluid.md`).
     pub fn lagrange_forces(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         let g = &self.grid;
         let vol = g.volume();
         let v8 = 0.125 * vol;
@@ -144,6 +145,7 @@ impl Fluid {
     /// (vⁿ + v^{n+1})/2 is formed from v⁰ and v where the next phase needs it.)
     pub fn lagrange_velocities(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         for &(n, f) in &self.outflow_force {
             for c in 0..3 {
                 self.force[n][c] += f[c];
@@ -186,6 +188,20 @@ impl Fluid {
     }
 }
 
+/// v⁰ and v̄ = (v⁰ + v)/2 on node plane `x` of `rows`, sliding along them as in the forces.
+/// Written out, no `array::map`: whether the maps were inlined changed with unrelated code
+/// elsewhere in the crate, and when they were not (main at 982533c: calls and copies per
+/// element) `lagrange_volumes` took 2.5× the time at 96³ (spec/performance.md). A function
+/// forced inline rather than a closure: the closure was left out of line (a call per element,
+/// its 192 B result through memory; callgrind, bench_box 32³).
+#[inline(always)]
+fn faces_v0_mid(rows: &NodeRows, x: usize, v0: &[Vec<f64>; 3], v: &[Vec<f64>; 3]) -> ([[f64; 4]; 3], [[f64; 4]; 3]) {
+    let f0 = rows.face3(x, v0);
+    let f1 = rows.face3(x, v);
+    let fb = [mid4(&f0[0], &f1[0]), mid4(&f0[1], &f1[1]), mid4(&f0[2], &f1[2])];
+    (f0, fb)
+}
+
 /// (a + b)/2 of four values: v̄ on a face from v⁰ and v.
 #[inline(always)]
 fn mid4(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
@@ -210,6 +226,7 @@ impl Fluid {
     /// which is exactly minus the work of the step's forces, so the phase conserves total energy.
     pub fn lagrange_volumes(&mut self, dt: f64, source: Option<&dyn Source>) {
         let t0 = Instant::now();
+        self.stable = None;
         let g = &self.grid;
         let [nx, ny, nz] = g.n;
         let vol = g.volume();
@@ -219,23 +236,13 @@ impl Fluid {
         let [fxv, fyv, fzv] = &mut self.vol_flux;
         let sa = [0, 1, 2].map(|d| 0.25 * dt * g.face_area(d));
         let need_grad = self.mu > 0.0 || self.c_hg > 0.0;
-        // v⁰ and v̄ = (v⁰ + v)/2 on node plane x of the rows, sliding along them as in the forces.
-        // Written out, no `array::map`: whether the maps were inlined changed with unrelated
-        // code elsewhere in the crate, and when they were not (main at 982533c: calls and
-        // copies per element) this phase took 2.5× the time at 96³ (spec/performance.md).
-        let faces = |rows: &NodeRows, x: usize| {
-            let f0 = rows.face3(x, &self.v0);
-            let f1 = rows.face3(x, &self.v);
-            let fb = [mid4(&f0[0], &f1[0]), mid4(&f0[1], &f1[1]), mid4(&f0[2], &f1[2])];
-            (f0, fb)
-        };
         for k in 0..nz {
             for j in 0..ny {
                 let rows = g.node_rows(j, k);
-                let mut lo = faces(&rows, px[0]);
+                let mut lo = faces_v0_mid(&rows, px[0], &self.v0, &self.v);
                 for i in 0..nx {
                     let el = i + nx * (j + ny * k);
-                    let hi = faces(&rows, px[i + 1]);
+                    let hi = faces_v0_mid(&rows, px[i + 1], &self.v0, &self.v);
                     let vl = NodeRows::hex3(&lo.1, &hi.1);
                     let vl0 = NodeRows::hex3(&lo.0, &hi.0);
                     // The volume Δt A v̄_d swept through each of the element's six faces (the
