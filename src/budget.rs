@@ -234,7 +234,8 @@ pub const GROWTH_OVER_SCALE: f64 = 10.0;
 /// like t², a factor 4 from the first step to the second). An energy that jumps by more than
 /// [`GROWTH`] in one step to more than [`GROWTH_OVER_SCALE`] times the largest energy of the step
 /// before stops the run, long before it reaches [`RUNAWAY`]. An energy is judged only from a
-/// value at or above the watch's floor (closures C120): below it, it is round-off.
+/// value at or above the watch's floor (closures C120): below it, it is too small beside the
+/// model's own energies to judge (a threshold set well above round-off).
 pub struct Growth {
     energies: Vec<(usize, String)>,
     previous: Option<Vec<f64>>,

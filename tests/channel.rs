@@ -52,9 +52,12 @@ fn closed_channel_passes_the_inflow_through_the_bulged_membrane() {
     assert!(balance.abs() < 1e-4, "(out - in + dM/dt) / in = {balance:e} over the last window");
     // The fluid's own pressure drop two cells each side against the law at the velocity the drag acted
     // on (the end-of-step Lagrangian one, C60, exact at steady state); 1 % for the steady
-    // discretisation across the membrane's cells (observed 0.2 %). Against the law at the remapped
-    // v_perm it is 1.4 % lower at this Δt (spec/cases.md, the Ergun gap's parts).
+    // discretisation across the membrane's cells (observed 0.2 %).
     let v = s("membrane_flow_permeability_velocity_drag [m/s]");
+    // Since C125 that velocity is the measured v_perm's: 1e-3 for the steady state's window
+    // tolerance (observed 1.3e-4; before C125 the solve counted the walls' held velocity as compliance).
+    let v_perm = s("membrane_flow_permeability_velocity [m/s]");
+    assert!((v / v_perm - 1.0).abs() < 1e-3, "drag's velocity {v} against v_perm {v_perm}");
     let law = E * (A * v + B * v * v);
     assert!((s("membrane_flow_pressure_drop [Pa]") / law - 1.0).abs() < 0.01);
 }
@@ -85,12 +88,16 @@ fn golden_reduced_channel_agrees_with_ergun_and_the_full_channel() {
     assert!((s("membrane_flow_ergun_at_permeability_velocity [Pa]") / law - 1.0).abs() < 1e-12);
     // Issue 14's 2 % between the force over the section and the law at our own velocity.
     assert!((s("membrane_flow_force_over_section [Pa]") / law - 1.0).abs() < 0.02);
-    // The full 30 m channel gives 2.853 m/s when steady at 2.2 s (spec/cases.md, the same Δt):
+    // The full 30 m channel gives 2.840 m/s when steady at 2.2 s (spec/cases.md, the same Δt, C125):
     // the reduction (10 m, 2 s) moves it by less than 5 %, the transient's own size at 1 s
     // (2.89 m/s in the full channel).
-    assert!((v / 2.853 - 1.0).abs() < 0.05, "v_perm {v}");
+    assert!((v / 2.840 - 1.0).abs() < 0.05, "v_perm {v}");
     // The reservoir passes a fraction: the paper's 27 % at 10 m/s, 15-35 % as above.
     assert!(v / 10.0 > 0.15 && v / 10.0 < 0.35);
+    // C125 at channel scale: the implicit drag acts on the velocity v_perm measures; 1e-3 for the
+    // detector's window tolerance (observed 4.3e-5; 3.6e-3 in the golden before C125).
+    let drag = s("membrane_flow_permeability_velocity_drag [m/s]");
+    assert!((drag / v - 1.0).abs() < 1e-3, "the drag's velocity {drag} against v_perm {v}");
 }
 
 /// `reproduce table1`'s three ways (C116) build the scenes they say, from channel_paper.toml: the

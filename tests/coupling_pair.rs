@@ -345,3 +345,39 @@ fn implicit_drag_is_exact_beside_held_fluid_components() {
     let (r_old, _) = tilted_lone_pair_step(false);
     assert!((r_old - exact).abs() > 0.1, "untold: w1/w0 = {r_old} against e^-z = {exact}");
 }
+
+/// C125, the pair no impulse can move: a clamped structure node whose master nodes hold every
+/// component (1/m_r = 0). The relative velocity cannot change, so the implicit drag is the law at
+/// wⁿ over the step (θ = ½ at z = 0: E + ½Δt A e φ(w*) with w* = wⁿ), and a wall cannot push.
+/// Before this case was handled the drag came out NaN and the wall −∞ (m_r = +∞ in the sweep).
+#[test]
+fn a_pair_no_impulse_can_move_gets_the_law_at_its_velocity() {
+    let mat = Material { young: 0.4309e9, poisson: 0.3, density: 533.77, no_compression: false };
+    for law in [Law::Porous, Law::Impermeable { factor: 0.1 }] {
+        let mut s = Shell::new(Mesh::rectangle(4.0, 4.0, 2, 2), mat, E, 1, 0.05);
+        for p in s.x.iter_mut() {
+            *p = Vector3::new(p.x - 2.0, p.y - 2.0, 0.1);
+        }
+        for f in s.fixity.iter_mut() {
+            *f = [true; 6];
+        }
+        let linear = PorousLayer::new(Ergun::new(A, 0.0).unwrap(), E).unwrap();
+        let mut b = Block::new(0.01, Vector3::new(0.0, 0.0, 5.0));
+        b.held = [true; 3];
+        let mut c = Coupling::new(linear, DragUpdate::Implicit, Sides::Two, law, s.x.len());
+        let (_, areas) = porous_fsi::coupling::geometry::normals_and_areas(&s);
+        let dt = 1e-3;
+        c.apply(dt, &mut s, &mut b);
+        let centre = 4;
+        let j = c.impulse[centre];
+        assert!(j.is_finite(), "{law:?}: J = {j}");
+        match law {
+            // w = n·(v_s − v_f) = −5 m/s: J = Δt A e a w, to round-off of the two halves' sum.
+            Law::Porous => {
+                let exact = dt * areas[centre] * E * A * -5.0;
+                assert!((j - exact).abs() < 1e-12 * exact.abs(), "J = {j} against {exact}");
+            }
+            Law::Impermeable { .. } => assert_eq!(j, 0.0),
+        }
+    }
+}

@@ -482,3 +482,36 @@ fn normals_and_areas_on_curved_meshes() {
         assert!((vector - Vector3::new(0.0, 0.0, 2.0)).norm() < 1e-12, "depth {depth}: {vector:?}");
     }
 }
+
+/// C125: an impulse leaves the velocity components the fluid's conditions hold. The wall's
+/// `settle` after the remap is followed by no velocity condition, so before this its impulse moved
+/// the inflow nodes of its master element off g(t) for the next step (2.69764 m/s against 2.7
+/// after 4 steps, the plate 2.5 cm from the inflow face). Every inflow node must end each step at
+/// exactly the prescribed velocity.
+#[test]
+fn a_wall_beside_the_inflow_leaves_its_nodes_at_the_prescribed_velocity() {
+    use porous_fsi::model::Model;
+    use porous_fsi::scene::Scene;
+    let path = std::path::Path::new("fixtures/scenes/wall_channel.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains("offset = [0.0, 0.0, 1.0]"), "the scene's plate offset moved");
+    let text = text.replace("offset = [0.0, 0.0, 1.0]", "offset = [0.0, 0.0, 0.025]");
+    let scene = Scene::parse(&text, path).unwrap();
+    let mut m = Model::build(&scene).unwrap();
+    let mut t = 0.0;
+    for k in 0..20 {
+        let dt = m.auto_dt(scene.run.safety);
+        m.step(dt, t, k).unwrap();
+        t += dt;
+        let f = &m.fluid.as_ref().unwrap().fluid;
+        let g = f.grid();
+        for j in 0..=g.n[1] {
+            for i in 0..=g.n[0] {
+                let v = f.node_velocity(g.node(i, j, 0));
+                // Held exactly: the condition writes the value, nothing may add to it.
+                assert_eq!(v, [0.0, 0.0, 2.7], "step {}: inflow node ({i}, {j}, 0) at {v:?}", k + 1);
+            }
+        }
+    }
+    assert!(m.couplings[0].coupling.impulse.iter().any(|&j| j != 0.0), "the wall never acted");
+}

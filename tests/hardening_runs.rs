@@ -131,8 +131,9 @@ fn runaway_growth_is_caught() {
     for (k, row) in [[0.0, 0.0, 0.0], [1.0, 1.4e-33, 0.0], [2.0, 2.8e-24, 0.0], [3.0, 1e-8, 0.0]].iter().enumerate() {
         assert!(g.check(row).is_none(), "row {k}: below the floor {floor:e}");
     }
-    assert!(g.check(&[4.0, 1e-6, 0.0]).is_none(), "100x from below the floor");
-    let d = g.check(&[5.0, 1e-3, 0.0]).expect("1000x from above the floor");
+    // 1e5x: a runaway to the watch without the floor (more than GROWTH and GROWTH_OVER_SCALE).
+    assert!(g.check(&[4.0, 1e-3, 0.0]).is_none(), "1e5x from below the floor");
+    let d = g.check(&[5.0, 1.0, 0.0]).expect("1000x from above the floor");
     assert!(d.contains("kinetic_energy [J]"), "{d}");
 }
 

@@ -20,8 +20,13 @@ impl Medium for Fluid {
         self.node_mass(node)
     }
 
+    /// The impulse without the components the fluid's own conditions hold at the node (C125):
+    /// they are the wall's or the inflow's reaction, so a later solve (another coupling's, or a
+    /// wall's `settle` after the remap, where no condition is applied again) reads them unmoved.
     fn add_impulse(&mut self, node: usize, j: Vector3<f64>) {
-        self.add_nodal_impulse(node, [j.x, j.y, j.z]);
+        let held = self.held_components(node);
+        let j = [0, 1, 2].map(|c| if held[c] { 0.0 } else { j[c] });
+        self.add_nodal_impulse(node, j);
     }
 
     fn held(&self, node: usize) -> [bool; 3] {

@@ -633,6 +633,13 @@ impl Coupling {
             for (q, r) in rows.iter().enumerate() {
                 let p = pairs[r.s].as_ref().expect("active pairs are located");
                 let new = match self.law {
+                    // A pair no impulse can move (1/m_r = 0: its structure node clamped along n and
+                    // every weighted fluid node holding n's components, C125): w⁺ = w* whatever J,
+                    // so the drag is the law at w*, and a wall cannot push it.
+                    Law::Porous if r.m_r.is_infinite() => {
+                        r.explicit + self.layer.normal_impulse(w_now[q], p.area, r.theta_dt)
+                    }
+                    Law::Impermeable { .. } if r.m_r.is_infinite() => 0.0,
                     Law::Porous => {
                         // m_r (w⁺ − u) = −θΔt A e φ(w⁺) with u = w_now + (J − E)/m_r.
                         let u = w_now[q] + (j[q] - r.explicit) / r.m_r;
