@@ -271,8 +271,10 @@ impl Fluid {
                     let net = (fx[1] - fx[0]) + (fy[1] - fy[0]) + (fz[1] - fz[0]);
                     let mut work = -self.pq_half[el] * net;
                     if need_grad {
-                        let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
+                        // (Formed in each branch that needs them: formed once before both, the
+                        // gradient's sums were computed for the inviscid runs too, callgrind.)
                         if self.mu > 0.0 {
+                            let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
                             let mut l = [[0.0; 3]; 3];
                             for c in 0..3 {
                                 for d in 0..3 {
@@ -284,6 +286,7 @@ impl Fluid {
                         if self.c_hg > 0.0 {
                             // a_h h_α(v⁰) exactly as `lagrange_forces` formed it.
                             let ah = self.hg[el];
+                            let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
                             let t0 = [sign_sums(&vl0[0]), sign_sums(&vl0[1]), sign_sums(&vl0[2])];
                             let mut wh = 0.0;
                             for al in 0..4 {
