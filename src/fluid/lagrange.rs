@@ -271,9 +271,11 @@ impl Fluid {
                     let net = (fx[1] - fx[0]) + (fy[1] - fy[0]) + (fz[1] - fz[0]);
                     let mut work = -self.pq_half[el] * net;
                     if need_grad {
-                        // (Formed in each branch that needs them: formed once before both, the
-                        // gradient's sums were computed for the inviscid runs too, callgrind.)
-                        if self.mu > 0.0 {
+                        // The v̄ sums: formed by the viscous branch and handed on, else by the
+                        // hourglass alone (which reads 4 of the 8 patterns). Formed once before
+                        // both, the gradient's sums were computed for the inviscid runs too;
+                        // formed in each branch, twice for viscous ones (callgrind).
+                        let tv = if self.mu > 0.0 {
                             let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
                             let mut l = [[0.0; 3]; 3];
                             for c in 0..3 {
@@ -282,11 +284,14 @@ impl Fluid {
                                 }
                             }
                             work += dt * vol * viscous_power(&self.tau[el], &l);
-                        }
+                            Some(t)
+                        } else {
+                            None
+                        };
                         if self.c_hg > 0.0 {
                             // a_h h_α(v⁰) exactly as `lagrange_forces` formed it.
                             let ah = self.hg[el];
-                            let t = [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])];
+                            let t = tv.unwrap_or_else(|| [sign_sums(&vl[0]), sign_sums(&vl[1]), sign_sums(&vl[2])]);
                             let t0 = [sign_sums(&vl0[0]), sign_sums(&vl0[1]), sign_sums(&vl0[2])];
                             let mut wh = 0.0;
                             for al in 0..4 {
