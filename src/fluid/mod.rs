@@ -171,9 +171,9 @@ pub struct Fluid {
     /// Set by the last step's EOS pass: every element had finite ρ > 0, p > 0 and finite e
     /// ([`Fluid::check_step`]).
     pub(crate) step_ok: bool,
-    /// The stable step of the state the last step's advection left, computed in its last pass
-    /// ([`Fluid::stable_dt`] returns it); `None` once anything may have changed ρ, p or v since
-    /// (every method that writes them clears it).
+    /// The stable step of the state the last step's advection left, computed in its last pass, or
+    /// of the initial state (kept by `Fluid::new`); [`Fluid::stable_dt`] returns it. `None` once
+    /// anything may have changed ρ, e, p or v since (every method that writes them clears it).
     pub(crate) stable: Option<StableDt>,
 }
 

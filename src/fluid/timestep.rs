@@ -327,19 +327,31 @@ mod tests {
             x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             lo + (hi - lo) * ((x >> 11) as f64 / (1u64 << 53) as f64)
         };
-        // (lengths, viscosity, energy-conserving, ambient, periodic x, uniform path expected)
+        // (lengths, ny, viscosity, energy-conserving, ambient, periodic x, ramped inflow at z_min,
+        // uniform path expected); ny = 1 between walls is a trivial axis (the shock tubes' layout)
         let cases = [
-            ([1.0, 0.875, 0.75], 0.0, true, false, false, true),
-            ([1.0, 0.875, 0.75], 0.0, false, true, true, true),
-            ([1.0, 1.0, 0.75], 0.0, true, true, false, false),
-            ([1.0, 0.875, 0.75], 1e-3, true, false, true, false),
+            ([1.0, 0.875, 0.75], 7, 0.0, true, false, false, false, true),
+            ([1.0, 0.875, 0.75], 7, 0.0, false, true, true, false, true),
+            ([1.0, 1.0, 0.75], 7, 0.0, true, true, false, false, false),
+            ([1.0, 0.875, 0.75], 7, 1e-3, true, false, true, false, false),
+            ([1.0, 0.125, 0.75], 1, 0.0, true, false, false, true, true),
+            ([1.0, 0.125, 0.75], 1, 1e-3, true, false, false, true, false),
         ];
-        for (case, &(lengths, mu, ec, ambient, periodic, fast)) in cases.iter().enumerate() {
-            let grid = GridSpec { origin: [0.0; 3], lengths, nx: 8, ny: 7, nz: 6 };
+        for (case, &(lengths, ny, mu, ec, ambient, periodic, inflow, fast)) in cases.iter().enumerate() {
+            let grid = GridSpec { origin: [0.0; 3], lengths, nx: 8, ny, nz: 6 };
             let mut spec = FluidSpec::uniform(grid, StateSpec::new(1.0, 1.0, [0.0; 3]));
             spec.boundaries = BoundariesSpec::all(BoundarySpec::Wall);
             if periodic {
                 (spec.boundaries.x_min, spec.boundaries.x_max) = (BoundarySpec::Periodic, BoundarySpec::Periodic);
+            }
+            if inflow {
+                spec.boundaries.z_min = BoundarySpec::Inflow(crate::fluid::InflowSpec {
+                    velocity: [0.0, 0.0, 0.3],
+                    rho: None,
+                    p: None,
+                    ramp_time: Some(1e-2),
+                });
+                spec.boundaries.z_max = BoundarySpec::Outflow(crate::fluid::OutflowSpec { pressure: 0.4 });
             }
             spec.gas.viscosity = mu;
             spec.energy_conserving = ec;
