@@ -420,7 +420,7 @@ impl Fluid {
                     let (r, en) = (rho[el], e[el]);
                     let pe = gas.pressure(r, en);
                     p[el] = pe;
-                    // `update_pressure`'s check: finite ρ > 0, p > 0 and finite e, here as
+                    // `check_step`'s element half: finite ρ > 0, p > 0 and finite e, here as
                     // 0 < x < ∞ (false for NaN). A finite e is implied: with ρ > 0, p =
                     // ((γ − 1) ρ) e is ±∞ or NaN when e is ±∞ or NaN. `&`, not `&&`: no branch
                     // per element.

@@ -353,19 +353,14 @@ impl Fluid {
         self.update_nodal_mass();
     }
 
-    /// Recomputes p from ρ and e in every element.
-    /// Returns whether every element then has finite ρ > 0, p > 0 and finite e (the element
-    /// half of `check_state`, folded into the pass that already reads the state).
-    pub(crate) fn update_pressure(&mut self) -> bool {
+    /// Recomputes p from ρ and e in every element (the initial state and the setters; a step's
+    /// EOS is in the advection's last pass, `finish_state`, with the state check).
+    pub(crate) fn update_pressure(&mut self) {
         self.stable = None;
         let gas = self.gas;
-        let mut ok = true;
         for ((p, &r), &e) in self.p.iter_mut().zip(&self.rho).zip(&self.e) {
             *p = gas.pressure(r, e);
-            // `&`, not `&&`: no branch per element.
-            ok &= (r.is_finite() & (r > 0.0)) & (p.is_finite() & (*p > 0.0)) & e.is_finite();
         }
-        ok
     }
 
     /// Lumped nodal masses m_n = Σ ρ_e V / 8 over the element slots of each node.
